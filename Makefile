@@ -1,0 +1,39 @@
+# mrbench: every target that needs the virtual environment depends on `setup`.
+PY      ?= python3.11
+VENV    := .venv
+BIN     := $(VENV)/bin
+STAMP   := $(VENV)/.installed
+
+.DEFAULT_GOAL := help
+.PHONY: help setup test test-all lint format clean arena
+
+help:  ## list the targets
+	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  %-10s %s\n", $$1, $$2}'
+
+$(STAMP): pyproject.toml
+	@test -x $(BIN)/python || $(PY) -m venv $(VENV)
+	$(BIN)/pip install -q -e '.[dev]'
+	@touch $(STAMP)
+
+setup: $(STAMP)  ## make .venv and install mrbench with its dev tools (quick when nothing changed)
+
+test: setup  ## run the default tests (no `slow`)
+	$(BIN)/pytest -q
+
+test-all: setup  ## run every test, the `slow` ones included
+	$(BIN)/pytest -q -m ''
+
+lint: setup  ## ruff check and format check
+	$(BIN)/ruff check mrbench tests
+	$(BIN)/ruff format --check mrbench tests
+
+format: setup  ## ruff format and autofix
+	$(BIN)/ruff format mrbench tests
+	$(BIN)/ruff check --fix mrbench tests
+
+arena: setup  ## draw the default world to reports/arena.png
+	$(BIN)/mrbench arena --out reports/arena.png
+
+clean:  ## remove the venv, caches and run outputs (keeps runs/.gitkeep)
+	rm -rf $(VENV) .pytest_cache .ruff_cache *.egg-info
+	find runs -mindepth 1 ! -name .gitkeep -exec rm -rf {} +

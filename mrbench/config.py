@@ -1,0 +1,301 @@
+"""Compose `conf/` with Hydra and check it against typed schemas, with one-line errors.
+
+Every bad value is refused here, before a world is built or anything is written, with a
+`ConfigError` that names the key, the value and what is allowed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Final
+
+from hydra import compose as hydra_compose
+from hydra import initialize_config_dir
+from hydra.errors import HydraException
+from omegaconf import DictConfig, OmegaConf
+from omegaconf.errors import OmegaConfBaseException
+
+from mrbench.sim.arena import START_POINTS
+
+CONF_DIR: Final[Path] = Path(__file__).resolve().parent.parent / "conf"
+
+
+class ConfigError(ValueError):
+    """A config value that cannot be used; the message is one line naming the key."""
+
+
+# --- schemas: types and the set of allowed keys ---------------------------------------
+
+
+@dataclass
+class ArenaCfg:
+    kind: str = "ring"
+    outer_length: float = 3.0
+    outer_width: float = 2.0
+    island_length: float = 1.4
+    island_width: float = 0.4
+    wall_height: float = 0.40
+    wall_thickness: float = 0.05
+    origin: float = 0.0
+
+
+@dataclass
+class NoiseCfg:
+    translation: float = 0.0
+    rotation_deg: float = 0.0
+
+
+@dataclass
+class SensorsCfg:
+    count: int = 8
+    range: float = 1.0
+
+
+@dataclass
+class RestartCfg:
+    backup: float = 0.10
+    rotate_deg: float = 30.0
+
+
+@dataclass
+class RobotsCfg:
+    diameter: float = 0.22
+    height: float = 0.34
+    agents: dict[str, float] = field(default_factory=dict)
+    actions: list[list[float]] = field(default_factory=list)
+    noise: NoiseCfg = field(default_factory=NoiseCfg)
+    sensors: SensorsCfg = field(default_factory=SensorsCfg)
+    restart: RestartCfg = field(default_factory=RestartCfg)
+
+
+@dataclass
+class ProfitSharingCfg:
+    k: int = 5
+    beta: float = 0.7
+
+
+@dataclass
+class RewardCfg:
+    far_distance: float = 0.15
+    far_by_action: list[float] = field(default_factory=list)
+    collision: float = -20.0
+    otherwise: float = 0.0
+    profit_sharing: ProfitSharingCfg = field(default_factory=ProfitSharingCfg)
+
+
+@dataclass
+class CameraPixelsCfg:
+    road: int = 255
+    robot: int = 127
+    other: int = 0
+
+
+@dataclass
+class CameraCfg:
+    backend: str = "pybullet"
+    width: int = 48
+    height: int = 27
+    hfov_deg: float = 120.0
+    mount_height: float = 0.30
+    mount_gap: float = 0.005
+    pitch_deg: float = 15.0
+    near: float = 0.01
+    far: float = 6.0
+    pixels: CameraPixelsCfg = field(default_factory=CameraPixelsCfg)
+
+
+@dataclass
+class TestCfg:
+    max_steps: int = 500
+    jitter_xy: float = 0.02
+    jitter_yaw_deg: float = 3.0
+
+
+SCHEMAS: Final[dict[str, type]] = {
+    "arena": ArenaCfg,
+    "robots": RobotsCfg,
+    "reward": RewardCfg,
+    "camera": CameraCfg,
+    "test": TestCfg,
+}
+ARENA_KINDS: Final = ("ring", "oval")
+CAMERA_BACKENDS: Final = ("pybullet",)
+
+
+# --- composition -----------------------------------------------------------------------
+
+
+def group_options(group: str) -> list[str]:
+    """The options a user may pick for a config group (files starting with `_` are parts)."""
+    return sorted(p.stem for p in (CONF_DIR / group).glob("*.yaml") if not p.stem.startswith("_"))
+
+
+def _check_group_choices(overrides: list[str]) -> None:
+    for item in overrides:
+        key, sep, value = item.lstrip("+~").partition("=")
+        if not sep or "." in key or "/" in key or not (CONF_DIR / key).is_dir():
+            continue
+        allowed = group_options(key)
+        if value not in allowed:
+            raise ConfigError(f"{key}: unknown option {value!r}; allowed: {', '.join(allowed)}")
+
+
+def compose(overrides: list[str] | None = None) -> DictConfig:
+    """Compose `conf/config.yaml` with Hydra's compose API, then validate it."""
+    overrides = list(overrides or [])
+    _check_group_choices(overrides)
+    try:
+        with initialize_config_dir(config_dir=str(CONF_DIR), version_base=None):
+            cfg = hydra_compose(config_name="config", overrides=overrides)
+    except (HydraException, OmegaConfBaseException) as err:
+        raise ConfigError(_first_line(err)) from None
+    return validate(cfg)
+
+
+def _first_line(err: BaseException | None) -> str:
+    """Hydra nests its messages; join the first line of each cause into one line."""
+    lines: list[str] = []
+    while err is not None:
+        text = str(err).strip().splitlines()
+        line = text[0].rstrip(".") if text else type(err).__name__
+        if line not in lines:
+            lines.append(line)
+        err = err.__cause__
+    return ": ".join(lines)
+
+
+# --- validation ------------------------------------------------------------------------
+
+
+def validate(cfg: DictConfig) -> DictConfig:
+    """Type-check each section against its schema and the world's geometry; return cfg."""
+    for name, schema in SCHEMAS.items():
+        if name not in cfg:
+            continue
+        try:
+            typed = OmegaConf.merge(OmegaConf.structured(schema), cfg[name])
+        except OmegaConfBaseException as err:
+            key = f"{name}.{err.full_key}" if getattr(err, "full_key", None) else name
+            raise ConfigError(f"{key}: {_first_line(err)}") from None
+        with _open(cfg):
+            cfg[name] = typed
+    seed = cfg.get("seed", 0)
+    _require(isinstance(seed, int) and not isinstance(seed, bool), "seed", seed, "an integer")
+    _check_arena(cfg.arena, cfg.robots.diameter)
+    _check_robots(cfg.robots)
+    _check_reward(cfg.reward, len(cfg.robots.actions))
+    _check_camera(cfg.camera)
+    _check_test(cfg.test)
+    return cfg
+
+
+class _open:
+    """Temporarily lift struct mode so a section can be replaced by its typed version."""
+
+    def __init__(self, cfg: DictConfig) -> None:
+        self.cfg = cfg
+
+    def __enter__(self) -> None:
+        OmegaConf.set_struct(self.cfg, False)
+
+    def __exit__(self, *exc: object) -> None:
+        OmegaConf.set_struct(self.cfg, True)
+
+
+def _require(ok: bool, key: str, value: Any, allowed: str) -> None:
+    if not ok:
+        raise ConfigError(f"{key}={value!r} is not allowed: {allowed}")
+
+
+def _positive(section: Any, prefix: str, *keys: str) -> None:
+    for key in keys:
+        value = section[key]
+        _require(value > 0 and math.isfinite(value), f"{prefix}.{key}", value, "must be > 0")
+
+
+def _check_arena(arena: Any, diameter: float) -> None:
+    _require(arena.kind in ARENA_KINDS, "arena.kind", arena.kind, f"one of {ARENA_KINDS}")
+    _positive(arena, "arena", "outer_length", "outer_width", "island_length", "island_width")
+    _positive(arena, "arena", "wall_height", "wall_thickness")
+    min_width = 2 * diameter
+    for axis in ("length", "width"):
+        outer, island = arena[f"outer_{axis}"], arena[f"island_{axis}"]
+        _require(
+            island < outer,
+            f"arena.island_{axis}",
+            island,
+            f"the island must lie inside the outer wall: < arena.outer_{axis}={outer}",
+        )
+        corridor = (outer - island) / 2
+        _require(
+            corridor >= min_width - 1e-12,
+            f"arena.island_{axis}",
+            island,
+            f"the corridor ({corridor:.3f} m) must be at least 2 robot diameters "
+            f"({min_width:.2f} m): <= {outer - 2 * min_width:.3f}",
+        )
+    if arena.kind == "oval":
+        straight = arena.outer_length - arena.outer_width
+        _require(straight >= 0, "arena.outer_length", arena.outer_length, ">= arena.outer_width")
+        island_straight = arena.island_length - arena.island_width
+        _require(
+            abs(island_straight - straight) < 1e-9,
+            "arena.island_length",
+            arena.island_length,
+            f"an oval's stadiums are concentric: island_width + {straight:.3f} "
+            f"= {arena.island_width + straight:.3f}",
+        )
+
+
+def _check_robots(robots: Any) -> None:
+    _positive(robots, "robots", "diameter", "height")
+    _require(
+        1 <= len(robots.agents) <= START_POINTS,
+        "robots.agents",
+        dict(robots.agents),
+        f"1 to {START_POINTS} agents (Fig. 5 has {START_POINTS} start points)",
+    )
+    for name, speed in robots.agents.items():
+        _require(0 < speed <= 1, f"robots.agents.{name}", speed, "a speed factor in (0, 1]")
+    _require(len(robots.actions) >= 1, "robots.actions", robots.actions, "at least one action")
+    for i, action in enumerate(robots.actions):
+        _require(len(action) == 3, f"robots.actions.{i}", list(action), "[forward, left, deg]")
+    for key in ("translation", "rotation_deg"):
+        value = robots.noise[key]
+        _require(value >= 0, f"robots.noise.{key}", value, ">= 0 (0 turns it off)")
+    _require(robots.sensors.count >= 1, "robots.sensors.count", robots.sensors.count, ">= 1")
+    _positive(robots.sensors, "robots.sensors", "range")
+    _require(robots.restart.backup >= 0, "robots.restart.backup", robots.restart.backup, ">= 0")
+
+
+def _check_reward(reward: Any, n_actions: int) -> None:
+    _require(
+        len(reward.far_by_action) == n_actions,
+        "reward.far_by_action",
+        list(reward.far_by_action),
+        f"one reward per action ({n_actions})",
+    )
+    _positive(reward, "reward", "far_distance")
+    ps = reward.profit_sharing
+    _require(ps.k >= 0, "reward.profit_sharing.k", ps.k, "an integer >= 0")
+    _require(0 <= ps.beta < 1, "reward.profit_sharing.beta", ps.beta, "in [0, 1)")
+
+
+def _check_camera(camera: Any) -> None:
+    _require(
+        camera.backend in CAMERA_BACKENDS, "camera.backend", camera.backend, str(CAMERA_BACKENDS)
+    )
+    _positive(camera, "camera", "width", "height", "mount_height", "near", "far")
+    _require(0 < camera.hfov_deg < 180, "camera.hfov_deg", camera.hfov_deg, "in (0, 180)")
+    _require(camera.mount_gap > 0, "camera.mount_gap", camera.mount_gap, "> 0 (outside the body)")
+    for key in ("road", "robot", "other"):
+        value = camera.pixels[key]
+        _require(0 <= value <= 255, f"camera.pixels.{key}", value, "in [0, 255]")
+
+
+def _check_test(test: Any) -> None:
+    _require(test.max_steps >= 1, "test.max_steps", test.max_steps, ">= 1")
+    _require(test.jitter_xy >= 0, "test.jitter_xy", test.jitter_xy, ">= 0")
+    _require(test.jitter_yaw_deg >= 0, "test.jitter_yaw_deg", test.jitter_yaw_deg, ">= 0")

@@ -1,0 +1,38 @@
+"""Shared fixtures: composed configs with the noise off, and worlds placed by hand."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+import numpy as np
+import pytest
+from omegaconf import DictConfig
+
+from mrbench.config import compose
+from mrbench.sim.arena import Arena
+from mrbench.sim.world import World
+
+NOISE_OFF = ["robots.noise.translation=0", "robots.noise.rotation_deg=0"]
+
+
+@pytest.fixture(scope="session")
+def cfg() -> DictConfig:
+    """The default config (ring, paper robots) with actuation noise off."""
+    return compose(NOISE_OFF)
+
+
+@pytest.fixture
+def world_at(cfg: DictConfig) -> Iterator:
+    """Build a world of the named agents placed at the given poses; closed after the test."""
+    made: list[World] = []
+
+    def build(poses: list[tuple[float, float, float]], agents: list[str] | None = None) -> World:
+        names = agents or list(cfg.robots.agents)[: len(poses)]
+        world = World(Arena.from_config(cfg.arena), cfg.robots, cfg.camera, names)
+        world.place(np.array(poses, dtype=np.float64))
+        made.append(world)
+        return world
+
+    yield build
+    for world in made:
+        world.close()

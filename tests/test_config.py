@@ -1,0 +1,67 @@
+"""Composition through Hydra's compose API, and refusal of bad values with the key named."""
+
+from __future__ import annotations
+
+import pytest
+
+from mrbench.config import ConfigError, compose, group_options
+
+
+def test_defaults_are_the_papers() -> None:
+    cfg = compose()
+    assert cfg.arena.kind == "ring"
+    assert dict(cfg.robots.agents) == {"slow": 0.5, "fast_1": 1.0, "fast_2": 1.0}
+    assert (cfg.robots.diameter, cfg.robots.height) == (0.22, 0.34)
+    assert (cfg.camera.width, cfg.camera.height, cfg.camera.hfov_deg) == (48, 27, 120.0)
+    assert dict(cfg.camera.pixels) == {"road": 255, "robot": 127, "other": 0}
+    assert list(cfg.reward.far_by_action) == [15, 10, 5, 10, 10]
+    assert cfg.reward.collision == -20
+    assert (cfg.reward.profit_sharing.k, cfg.reward.profit_sharing.beta) == (5, 0.7)
+    assert cfg.robots.sensors.count == 8
+
+
+@pytest.mark.parametrize("arena", group_options("arena"))
+@pytest.mark.parametrize("robots", group_options("robots"))
+def test_every_option_composes(arena: str, robots: str) -> None:
+    cfg = compose([f"arena={arena}", f"robots={robots}"])
+    assert cfg.arena.kind == arena
+    assert len(cfg.robots.agents) == 3
+
+
+def test_part_files_are_not_options() -> None:
+    assert group_options("robots") == ["equal", "paper"]
+
+
+@pytest.mark.parametrize(
+    ("overrides", "named"),
+    [
+        (["arena=hexagon"], "arena: unknown option 'hexagon'; allowed: oval, ring"),
+        (["robots=fast"], "allowed: equal, paper"),
+        (["arena.island_length=3.2"], "arena.island_length"),  # island outside the outer wall
+        (["arena.island_width=1.5"], "2 robot diameters"),  # corridor 0.25 m < 0.44 m
+        (["arena.outer_width=-2"], "arena.outer_width"),
+        (["arena.wall_height=0"], "arena.wall_height"),
+        (["arena.kind=triangle"], "arena.kind"),
+        (["arena=oval", "arena.island_length=2.0"], "concentric"),
+        (["robots.agents.slow=1.5"], "robots.agents.slow"),
+        (["robots.noise.translation=-0.1"], "robots.noise.translation"),
+        (["reward.profit_sharing.beta=1.0"], "reward.profit_sharing.beta"),
+        (["reward.far_by_action=[1,2]"], "reward.far_by_action"),
+        (["camera.hfov_deg=180"], "camera.hfov_deg"),
+        (["arena.outer_length=wide"], "arena.outer_length"),
+        (["arena.colour=red"], "arena.colour"),
+        (["seed=abc"], "seed"),
+    ],
+)
+def test_bad_values_are_refused_with_the_key(overrides: list[str], named: str) -> None:
+    with pytest.raises(ConfigError, match=None) as err:
+        compose(overrides)
+    message = str(err.value)
+    assert named in message
+    assert "\n" not in message
+
+
+def test_corridor_limit_is_two_diameters() -> None:
+    compose(["arena.island_width=1.12"])  # corridor exactly 0.44 m: allowed
+    with pytest.raises(ConfigError, match="island_width"):
+        compose(["arena.island_width=1.13"])
