@@ -107,6 +107,63 @@ class CameraCfg:
 
 
 @dataclass
+class EpsilonCfg:
+    start: float = 0.1
+    end: float = 0.0
+    steps: int = 12500
+
+
+@dataclass
+class OptimizerCfg:
+    lr: float = 2.5e-4
+    alpha: float = 0.95
+    momentum: float = 0.0
+    eps: float = 0.01
+
+
+@dataclass
+class NetworkCfg:
+    filters: int = 32
+    kernel: int = 8
+    pool: int = 2
+    hidden: int = 256
+
+
+@dataclass
+class AgentCfg:
+    gamma: float = 0.95
+    target_update: int = 100
+    batch_size: int = 32
+    replay_capacity: int = 100_000
+    warmup: int = 500
+    epsilon: EpsilonCfg = field(default_factory=EpsilonCfg)
+    optimizer: OptimizerCfg = field(default_factory=OptimizerCfg)
+    network: NetworkCfg = field(default_factory=NetworkCfg)
+
+
+@dataclass
+class StageCfg:
+    name: str = "stage"
+    steps: int | None = None
+    present: list[str] | None = None
+    learning: list[str] | None = None
+
+
+@dataclass
+class CurriculumCfg:
+    name: str = "none"
+    stages: list[StageCfg] = field(default_factory=list)
+
+
+@dataclass
+class TrainCfg:
+    steps: int = 30_000
+    window: int = 500
+    eval_every: int = 500
+    eval_runs: int = 10
+
+
+@dataclass
 class TestCfg:
     max_steps: int = 500
     jitter_xy: float = 0.02
@@ -118,8 +175,12 @@ SCHEMAS: Final[dict[str, type]] = {
     "robots": RobotsCfg,
     "reward": RewardCfg,
     "camera": CameraCfg,
+    "agent": AgentCfg,
+    "curriculum": CurriculumCfg,
+    "train": TrainCfg,
     "test": TestCfg,
 }
+DEVICES: Final = ("cpu", "cuda")
 ARENA_KINDS: Final = ("ring", "oval")
 CAMERA_BACKENDS: Final = ("pybullet",)
 
@@ -188,6 +249,14 @@ def validate(cfg: DictConfig) -> DictConfig:
     _check_reward(cfg.reward, len(cfg.robots.actions))
     _check_camera(cfg.camera)
     _check_test(cfg.test)
+    _check_agent(cfg.agent)
+    _check_train(cfg.train)
+    _require(str(cfg.device).split(":")[0] in DEVICES, "device", cfg.device, f"one of {DEVICES}")
+    threads = cfg.get("threads", 1)
+    _require(isinstance(threads, int) and threads >= 1, "threads", threads, "an integer >= 1")
+    from mrbench.learn.curriculum import stages  # the stages resolve against the robots
+
+    stages(cfg.curriculum, list(cfg.robots.agents), int(cfg.train.steps))
     return cfg
 
 
@@ -299,3 +368,26 @@ def _check_test(test: Any) -> None:
     _require(test.max_steps >= 1, "test.max_steps", test.max_steps, ">= 1")
     _require(test.jitter_xy >= 0, "test.jitter_xy", test.jitter_xy, ">= 0")
     _require(test.jitter_yaw_deg >= 0, "test.jitter_yaw_deg", test.jitter_yaw_deg, ">= 0")
+
+
+def _check_agent(agent: Any) -> None:
+    _require(0 <= agent.gamma < 1, "agent.gamma", agent.gamma, "in [0, 1)")
+    for key in ("target_update", "batch_size", "replay_capacity"):
+        _require(agent[key] >= 1, f"agent.{key}", agent[key], "an integer >= 1")
+    _require(agent.replay_capacity >= 2, "agent.replay_capacity", agent.replay_capacity, ">= 2")
+    _require(agent.warmup >= 1, "agent.warmup", agent.warmup, "an integer >= 1")
+    eps = agent.epsilon
+    for key in ("start", "end"):
+        _require(0 <= eps[key] <= 1, f"agent.epsilon.{key}", eps[key], "a probability in [0, 1]")
+    _require(eps.steps >= 1, "agent.epsilon.steps", eps.steps, "an integer >= 1")
+    opt = agent.optimizer
+    _positive(opt, "agent.optimizer", "lr", "eps")
+    _require(0 <= opt.alpha < 1, "agent.optimizer.alpha", opt.alpha, "in [0, 1)")
+    _require(opt.momentum >= 0, "agent.optimizer.momentum", opt.momentum, ">= 0")
+    for key in ("filters", "kernel", "pool", "hidden"):
+        _require(agent.network[key] >= 1, f"agent.network.{key}", agent.network[key], ">= 1")
+
+
+def _check_train(train: Any) -> None:
+    for key in ("steps", "window", "eval_every", "eval_runs"):
+        _require(train[key] >= 1, f"train.{key}", train[key], "an integer >= 1")

@@ -28,7 +28,13 @@ class MultiRobotEnv(ParallelEnv):
 
     metadata: Final = {"name": "mrbench_corridor_v0", "render_modes": []}
 
-    def __init__(self, cfg: Any, mode: str = "train", agents: list[str] | None = None) -> None:
+    def __init__(
+        self,
+        cfg: Any,
+        mode: str = "train",
+        agents: list[str] | tuple[str, ...] | None = None,
+        rng: np.random.Generator | None = None,
+    ) -> None:
         if mode not in MODES:
             raise ConfigError(f"mode={mode!r} is not allowed: one of {MODES}")
         names = list(agents) if agents is not None else list(cfg.robots.agents)
@@ -44,7 +50,7 @@ class MultiRobotEnv(ParallelEnv):
         shape = (2, int(cfg.camera.height), int(cfg.camera.width))
         self._obs_space = spaces.Box(0, 255, shape, np.uint8)
         self._act_space = spaces.Discrete(len(cfg.robots.actions))
-        self.rng = np.random.default_rng()
+        self.rng = rng if rng is not None else np.random.default_rng()  # reset(seed) replaces it
         self.t = 0
         self._images = np.zeros((len(names), *shape[1:]), np.uint8)  # (N, H, W) uint8
         self._arc = np.zeros(len(names))  # wrapped s(x, y) of each robot

@@ -1,0 +1,20 @@
+# One DQN per robot (§2.1, §2.2, §4.1); values the paper leaves open are SPEC §2's.
+gamma: 0.95               # SPEC §2
+target_update: 100        # C, in updates (eq. 2); SPEC §2: learned the lone slow robot faster than 500
+batch_size: 32            # §4.1
+replay_capacity: 100000   # §4.1
+warmup: 500               # §4.1: a robot's first learning steps only collect experience
+epsilon:                  # §4.1: linear, per robot, counted from the step it starts learning
+  start: 0.1
+  end: 0.0
+  steps: 12500
+optimizer:                # RMSpropGraves (Graves 2013, as in Chainer); SPEC §2
+  lr: 2.5e-4
+  alpha: 0.95
+  momentum: 0.0
+  eps: 0.01               # inside the square root
+network:                  # §4.1; hidden layer and ReLU: SPEC §2
+  filters: 32
+  kernel: 8
+  pool: 2
+  hidden: 256

@@ -1,0 +1,111 @@
+"""One robot's learner (§2.1, §4.1): ε-greedy acting, replay with profit sharing, DQN updates."""
+
+from __future__ import annotations
+
+import copy
+from enum import StrEnum
+from typing import Any
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+
+from mrbench.learn.network import QNetwork
+from mrbench.learn.optim import RMSpropGraves
+from mrbench.learn.replay import ReplayMemory
+
+
+class Mode(StrEnum):
+    LEARNING = "learning"  # ε-greedy, stores experience and updates
+    FROZEN = "frozen"  # greedy with fixed parameters (curriculum stage 2)
+    GREEDY = "greedy"  # greedy, for test runs
+
+
+class DQNAgent:
+    """Q-network, target network, RMSpropGraves and a replay memory for one robot.
+
+    Its counters (learning steps, updates) and its generator are its own, so a robot's ε
+    runs from the step it starts learning and carries over between curriculum stages.
+    """
+
+    def __init__(
+        self,
+        cfg: Any,
+        profit_sharing: Any,
+        obs_shape: tuple[int, int, int],
+        n_actions: int,
+        rng: np.random.Generator,
+        device: str = "cpu",
+    ) -> None:
+        self.cfg, self.n_actions, self.rng = cfg, n_actions, rng
+        self.device = torch.device(device)
+        self.q = QNetwork(obs_shape, n_actions, cfg.network).to(self.device)
+        self.target = copy.deepcopy(self.q).requires_grad_(False)
+        self.optimizer = RMSpropGraves(self.q.parameters(), **cfg.optimizer)
+        self.replay = ReplayMemory(int(cfg.replay_capacity), obs_shape[1:])
+        self.ps_k, self.ps_beta = int(profit_sharing.k), float(profit_sharing.beta)
+        self.learn_steps = 0  # steps this robot has spent learning, warm-up included
+        self.updates = 0
+
+    # --- acting --------------------------------------------------------------------------
+
+    @property
+    def epsilon(self) -> float:
+        """§4.1: linear from `start` to `end` over `steps` of this robot's learning."""
+        eps = self.cfg.epsilon
+        frac = min(1.0, self.learn_steps / eps.steps)
+        return float(eps.start + (eps.end - eps.start) * frac)
+
+    @property
+    def warming_up(self) -> bool:
+        return self.learn_steps < self.cfg.warmup
+
+    def act(self, obs: np.ndarray, mode: Mode) -> int:
+        """One action for one observation (2, H, W) uint8."""
+        if mode is Mode.LEARNING and (self.warming_up or self.rng.random() < self.epsilon):
+            return int(self.rng.integers(self.n_actions))
+        return int(self.greedy(obs[None])[0])
+
+    @torch.no_grad()
+    def greedy(self, obs: np.ndarray) -> np.ndarray:
+        """Greedy actions for a batch (N, 2, H, W) uint8 → (N,) int64."""
+        q = self.q(torch.from_numpy(obs).to(self.device))
+        return q.argmax(dim=1).cpu().numpy()
+
+    # --- learning ------------------------------------------------------------------------
+
+    def observe(
+        self, frame: np.ndarray, action: int, reward: float, done: bool, start: bool
+    ) -> float | None:
+        """Store one learning step's transition, then update once past the warm-up.
+
+        `frame` (H, W) uint8 is the current image of the state the action was taken in;
+        `done` marks a collision (terminal, eq. 4 shares its reward backwards). Returns the
+        update's loss, or None during the warm-up.
+        """
+        self.replay.add(frame, action, reward, done, start)
+        if done:
+            self.replay.share_profit(reward, self.ps_k, self.ps_beta)
+        self.learn_steps += 1
+        if self.learn_steps <= self.cfg.warmup:
+            return None
+        return self.update()
+
+    def update(self) -> float:
+        """One minibatch step on the Huber loss of eq. 2–3; refresh the target every C."""
+        batch = self.replay.sample(int(self.cfg.batch_size), self.rng)
+        obs = batch.obs.to(self.device)
+        actions = batch.actions.to(self.device)
+        q = self.q(obs).gather(1, actions[:, None]).squeeze(1)
+        with torch.no_grad():
+            best = self.target(batch.next_obs.to(self.device)).max(dim=1).values
+            dones = batch.dones.to(self.device)
+            y = batch.rewards.to(self.device) + self.cfg.gamma * (1.0 - dones) * best
+        loss = F.smooth_l1_loss(q, y)  # eq. 3: ½δ² for |δ| < 1, |δ| − ½ otherwise
+        self.optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        self.optimizer.step()
+        self.updates += 1
+        if self.updates % self.cfg.target_update == 0:
+            self.target.load_state_dict(self.q.state_dict())
+        return float(loss.detach())

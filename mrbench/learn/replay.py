@@ -1,0 +1,122 @@
+"""One robot's uniform replay memory (§4.1) with profit sharing (eq. 4).
+
+Each 27 × 48 frame is stored once. Transition j holds the frame f_j its state starts with;
+its state is (f_j, f_{j-1}) — or (f_j, f_j) at an episode's start — and its next state is
+(f_{j+1}, f_j). Frames live in a ring one slot longer than the transitions', so the oldest
+transition's previous frame and the newest one's next frame are both still there. A full
+memory of 100,000 transitions holds about 130 MB of frames.
+"""
+
+from __future__ import annotations
+
+from typing import Any, NamedTuple
+
+import numpy as np
+import torch
+
+
+class Batch(NamedTuple):
+    obs: torch.Tensor  # (B, 2, H, W) uint8: current and previous frame
+    actions: torch.Tensor  # (B,) int64
+    rewards: torch.Tensor  # (B,) float32, after profit sharing
+    next_obs: torch.Tensor  # (B, 2, H, W) uint8
+    dones: torch.Tensor  # (B,) float32: 1 for a collision (no bootstrap)
+
+
+class ReplayMemory:
+    """Uniform replay of the last `capacity` transitions of one robot."""
+
+    def __init__(self, capacity: int, frame_shape: tuple[int, int]) -> None:
+        if capacity < 2:
+            raise ValueError(f"agent.replay_capacity={capacity} is not allowed: >= 2")
+        self.capacity = capacity
+        self.frames = np.zeros((capacity + 1, *frame_shape), np.uint8)  # (C+1, H, W) uint8
+        self.actions = np.zeros(capacity, np.int64)
+        self.rewards = np.zeros(capacity, np.float32)
+        self.dones = np.zeros(capacity, np.bool_)
+        self.starts = np.zeros(capacity, np.bool_)  # the transition begins an episode
+        self.open = np.zeros(capacity, np.bool_)  # its next frame will never come (cut off)
+        self.count = 0  # transitions ever added; the newest has global index count - 1
+
+    def __len__(self) -> int:
+        return min(self.count, self.capacity)
+
+    @property
+    def nbytes(self) -> int:
+        arrays = (self.frames, self.actions, self.rewards, self.dones, self.starts, self.open)
+        return sum(a.nbytes for a in arrays)
+
+    def add(self, frame: np.ndarray, action: int, reward: float, done: bool, start: bool) -> None:
+        """Store the transition taken from the state whose current frame is `frame` (H, W)."""
+        j = self.count
+        self.frames[j % (self.capacity + 1)] = frame
+        i = j % self.capacity
+        self.actions[i], self.rewards[i], self.dones[i] = action, reward, done
+        self.starts[i], self.open[i] = start, False
+        self.count += 1
+
+    def cut(self) -> None:
+        """The newest transition will get no next frame (its episode was cut off): skip it."""
+        if self.count and not self.dones[(self.count - 1) % self.capacity]:
+            self.open[(self.count - 1) % self.capacity] = True
+
+    def share_profit(self, reward: float, k: int, beta: float) -> None:
+        """Eq. 4: r(t−i) += β^i r(t), i = 1..k, for the newest transition t.
+
+        Stops at the episode's first transition and at the oldest one still stored.
+        """
+        t = self.count - 1
+        oldest = max(0, self.count - self.capacity)
+        for i in range(1, k + 1):
+            if self.starts[(t - i + 1) % self.capacity] or t - i < oldest:
+                break
+            self.rewards[(t - i) % self.capacity] += beta**i * reward
+
+    def sample(self, batch_size: int, rng: np.random.Generator) -> Batch:
+        """`batch_size` transitions drawn uniformly (with replacement) from the sampleable ones."""
+        oldest = max(0, self.count - self.capacity)
+        newest = self.count - 2  # the newest transition still waits for its next frame
+        if newest < oldest:
+            raise ValueError("replay memory: no transition with a next frame yet")
+        picked = np.empty(batch_size, np.int64)
+        filled = 0
+        for _ in range(1000):  # rejection: cut-off transitions are rare (one per stage change)
+            j = rng.integers(oldest, newest + 1, size=batch_size - filled)
+            j = j[~self.open[j % self.capacity]]
+            picked[filled : filled + len(j)] = j
+            filled += len(j)
+            if filled == batch_size:
+                return self._gather(picked)
+        raise ValueError("replay memory: every stored transition is cut off")
+
+    def _gather(self, j: np.ndarray) -> Batch:
+        i = j % self.capacity
+        f = self.capacity + 1
+        cur = self.frames[j % f]
+        prev = np.where(self.starts[i, None, None], cur, self.frames[(j - 1) % f])
+        nxt = self.frames[(j + 1) % f]
+        obs = np.stack([cur, prev], axis=1)  # (B, 2, H, W) uint8
+        next_obs = np.stack([nxt, cur], axis=1)
+        return Batch(
+            torch.from_numpy(obs),
+            torch.from_numpy(self.actions[i]),
+            torch.from_numpy(self.rewards[i]),
+            torch.from_numpy(next_obs),
+            torch.from_numpy(self.dones[i].astype(np.float32)),
+        )
+
+    def state_dict(self) -> dict[str, Any]:
+        return {
+            "frames": self.frames,
+            "actions": self.actions,
+            "rewards": self.rewards,
+            "dones": self.dones,
+            "starts": self.starts,
+            "open": self.open,
+            "count": self.count,
+        }
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        for key in ("frames", "actions", "rewards", "dones", "starts", "open"):
+            getattr(self, key)[...] = np.asarray(state[key])
+        self.count = int(state["count"])

@@ -1,0 +1,84 @@
+"""One robot's learner: ε schedule, warm-up, target refresh, terminal transitions."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+import torch.nn.functional as F
+
+from mrbench.config import compose
+from mrbench.learn.dqn import DQNAgent, Mode
+
+SMALL = [
+    "agent.replay_capacity=200",
+    "agent.batch_size=4",
+    "agent.warmup=10",
+    "agent.target_update=3",
+]
+
+
+def _agent(*overrides: str) -> DQNAgent:
+    cfg = compose([*SMALL, *overrides])
+    torch.manual_seed(0)
+    return DQNAgent(cfg.agent, cfg.reward.profit_sharing, (2, 27, 48), 5, np.random.default_rng(0))
+
+
+def _obs(rng: np.random.Generator) -> np.ndarray:
+    return rng.integers(0, 256, (2, 27, 48), dtype=np.uint8)
+
+
+def test_epsilon_falls_linearly_over_12500_learning_steps() -> None:
+    agent = _agent()
+    for steps, eps in [(0, 0.1), (6_250, 0.05), (12_500, 0.0), (20_000, 0.0)]:
+        agent.learn_steps = steps
+        assert agent.epsilon == pytest.approx(eps)
+
+
+def test_warm_up_acts_uniformly_and_does_not_update() -> None:
+    agent = _agent("agent.warmup=600")
+    rng = np.random.default_rng(1)
+    actions = [agent.act(_obs(rng), Mode.LEARNING) for _ in range(500)]
+    counts = np.bincount(actions, minlength=5)
+    assert counts.min() > 70  # uniform: ~100 each
+    for a in actions[:50]:
+        assert agent.observe(_obs(rng)[0], a, 10.0, False, False) is None
+    assert agent.updates == 0
+
+
+def test_updates_start_after_warm_up_and_target_refreshes_every_c() -> None:
+    agent = _agent()
+    rng = np.random.default_rng(2)
+    losses = [agent.observe(_obs(rng)[0], 0, 10.0, False, t == 0) for t in range(12)]
+    assert losses[:10] == [None] * 10 and all(x is not None for x in losses[10:])
+    assert agent.updates == 2
+    q, target = agent.q.state_dict(), agent.target.state_dict()
+    assert not all(torch.equal(q[k], target[k]) for k in q)  # not refreshed yet
+    agent.observe(_obs(rng)[0], 0, 10.0, False, False)  # update 3 = C
+    q, target = agent.q.state_dict(), agent.target.state_dict()
+    assert all(torch.equal(q[k], target[k]) for k in q)
+
+
+def test_a_collision_is_terminal_no_bootstrap() -> None:
+    agent = _agent("agent.warmup=1000")
+    rng = np.random.default_rng(3)
+    for t in range(40):
+        agent.observe(_obs(rng)[0], t % 5, -20.0, True, True)  # every transition a collision
+    with torch.no_grad():
+        agent.target.head[-1].bias.fill_(1e6)  # any bootstrap would dominate the loss
+    state = agent.rng.bit_generator.state
+    batch = agent.replay.sample(4, agent.rng)
+    agent.rng.bit_generator.state = state  # update() draws the same batch
+    with torch.no_grad():
+        q = agent.q(batch.obs).gather(1, batch.actions[:, None]).squeeze(1)
+    expected = F.smooth_l1_loss(q, batch.rewards)
+    assert agent.update() == pytest.approx(float(expected), rel=1e-6)
+
+
+def test_frozen_and_greedy_act_on_the_argmax_without_drawing() -> None:
+    agent = _agent()
+    obs = _obs(np.random.default_rng(4))
+    state = agent.rng.bit_generator.state
+    best = int(agent.q(torch.from_numpy(obs[None])).argmax())
+    assert agent.act(obs, Mode.FROZEN) == best == agent.act(obs, Mode.GREEDY)
+    assert agent.rng.bit_generator.state == state

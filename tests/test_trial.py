@@ -1,0 +1,93 @@
+"""The trial loop: same seed → bit-identical metrics; step counters; evaluations; learning."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from mrbench import trial
+from mrbench.config import compose
+from mrbench.evaluate import Evaluator, eval_seed
+
+TINY = [
+    "train.steps=40",
+    "train.window=10",
+    "train.eval_every=20",
+    "train.eval_runs=2",
+    "test.max_steps=25",
+    "agent.warmup=10",
+    "agent.replay_capacity=100",
+    "agent.batch_size=4",
+]
+
+
+def _run(*overrides: str) -> trial.TrialResult:
+    return trial.run(compose([*TINY, *overrides]))
+
+
+def test_same_seed_gives_bit_identical_metrics() -> None:
+    first, again, other = _run("seed=5"), _run("seed=5"), _run("seed=6")
+    pd.testing.assert_frame_equal(first.train, again.train, check_exact=True)
+    pd.testing.assert_frame_equal(first.evals, again.evals, check_exact=True)
+    assert not first.train.equals(other.train)
+
+
+def test_tables_count_windows_evaluations_and_both_step_axes() -> None:
+    result = _run(
+        "curriculum=slow_first", "curriculum.stages.0.steps=20", "curriculum.stages.1.steps=10"
+    )
+    train, evals = result.train, result.evals
+    # 20 steps slow alone, 10 with slow frozen, 30 all learning (40 three-robot steps in all).
+    assert train["env_step"].tolist() == [10, 20, 30, 40, 50, 60]
+    assert train["multi_step"].tolist() == [0, 0, 10, 20, 30, 40]
+    assert train["stage"].tolist() == ["slow_alone"] * 2 + ["slow_frozen"] + ["all_learning"] * 3
+    assert train["steps"].eq(10).all()
+    assert train.loc[0, "present"] == "slow" and pd.isna(train.loc[0, "wall_fast_1"])
+    # Evaluations at env steps 20, 40, 60 (past the 10-step warm-up), 2 runs each.
+    assert evals.groupby("eval")["env_step"].first().tolist() == [20, 40, 60]
+    assert (evals.groupby("eval").size() == 2).all()
+    assert evals.loc[evals["eval"] == 0, "present"].eq("slow").all()
+    assert evals["steps"].between(1, 25).all()
+    ended = evals[evals["end"] != "none"]
+    assert ended["ended_by"].ne("").all() and ended["steps"].lt(25).all()
+
+
+def test_evaluations_are_the_same_across_trials() -> None:
+    """The start and jitter of test run j at evaluation k do not depend on the trial."""
+    assert eval_seed(3, 1) == eval_seed(3, 1) != eval_seed(3, 2) != eval_seed(4, 1)
+    cfg = compose()
+    poses = []
+    for _ in range(2):
+        evaluator = Evaluator(cfg, list(cfg.robots.agents), 2)
+        _, infos = evaluator.envs[1].reset(seed=eval_seed(7, 1))
+        poses.append([infos[a]["pose"] for a in cfg.robots.agents])
+        evaluator.close()
+    assert poses[0] == poses[1]
+
+
+@pytest.mark.slow
+def test_the_slow_robot_alone_learns_to_survive() -> None:
+    """A few thousand steps of the slow robot alone beat a random policy's test runs."""
+    alone = "curriculum.stages=[{name: alone, steps: 3000, present: [slow], learning: [slow]}]"
+    result = trial.run(compose(["seed=0", alone, "train.eval_every=1000"]))
+    final = result.evals[result.evals["eval"] == result.evals["eval"].max()]["steps"].mean()
+    random = _random_policy_steps()
+    assert final > 3 * random, (final, random)
+
+
+def _random_policy_steps() -> float:
+    from mrbench.env import make_env
+
+    env = make_env(mode="test", agents=["slow"])
+    rng = np.random.default_rng(0)
+    lengths = []
+    for j in range(10):
+        env.reset(seed=eval_seed(0, j))
+        steps = 0
+        while env.agents:
+            env.step({"slow": int(rng.integers(5))})
+            steps += 1
+        lengths.append(steps)
+    env.close()
+    return float(np.mean(lengths))
