@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 
 .DEFAULT_GOAL := help
-.PHONY: help setup test test-all lint format clean arena
+.PHONY: help setup test test-all lint format clean arena smoke reproduce
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  %-10s %s\n", $$1, $$2}'
@@ -20,7 +20,13 @@ setup: $(STAMP)  ## make .venv and install mrbench with its dev tools (quick whe
 test: setup  ## run the default tests (no `slow`)
 	$(BIN)/pytest -q
 
-test-all: setup  ## run every test, the `slow` ones included
+EXTRAS  := $(VENV)/.extras
+
+$(EXTRAS): $(STAMP)
+	$(BIN)/pip install -q -e '.[dev,slurm,ray]'
+	@touch $(EXTRAS)
+
+test-all: $(EXTRAS)  ## run every test, the `slow` ones included (installs the slurm and ray extras)
 	$(BIN)/pytest -q -m ''
 
 lint: setup  ## ruff check and format check
@@ -33,6 +39,12 @@ format: setup  ## ruff format and autofix
 
 arena: setup  ## draw the default world to reports/arena.png
 	$(BIN)/mrbench arena --out reports/arena.png
+
+smoke: setup  ## the smoke experiment: the whole pipeline at toy size (about a minute)
+	$(BIN)/mrbench run +experiment=smoke
+
+reproduce: setup  ## the paper: 10 seeds x {no curriculum, curriculum} into runs/curriculum/
+	$(BIN)/mrbench run +experiment=curriculum
 
 clean:  ## remove the venv, caches and run outputs (keeps runs/.gitkeep)
 	rm -rf $(VENV) .pytest_cache .ruff_cache *.egg-info

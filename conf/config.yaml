@@ -1,5 +1,5 @@
-# mrbench primary config. Compose with `mrbench arena` / `mrbench.env.make_env`;
-# each group below is one axis of variation (SPEC §3).
+# mrbench primary config: `mrbench run [OVERRIDES…]` composes it with Hydra; each group
+# below is one axis of variation (SPEC §3). Experiments (conf/experiment/) are diffs on it.
 defaults:
   - arena: ring
   - robots: paper
@@ -8,6 +8,7 @@ defaults:
   - agent: dqn
   - curriculum: none
   - _self_
+  - override hydra/launcher: joblib   # n_jobs -1: one trial process per core
 
 seed: 0
 device: cpu       # torch device of the learners: cpu or cuda
@@ -24,3 +25,29 @@ test:
   max_steps: 500          # a test run ends at the first collision or after this many steps
   jitter_xy: 0.02         # m, uniform ±, applied to each start point
   jitter_yaw_deg: 3.0     # deg, uniform ±
+
+# Where and how trials are stored (runs/<experiment>/<condition>/seed=<k>/). Not part of
+# a trial's identity: changing these never makes a folder's config differ.
+run:
+  experiment: default     # experiment files set their own name
+  dir: runs
+  checkpoint_every: 2500  # steps; a multiple of train.window
+  fresh: false            # true: start an existing trial folder over
+  progress_every: 10.0    # seconds between progress lines (only on a terminal)
+
+hydra:
+  job:
+    chdir: false
+  run:
+    dir: outputs/${run.experiment}/${now:%Y-%m-%d_%H-%M-%S}
+  sweep:
+    dir: outputs/multirun/${run.experiment}/${now:%Y-%m-%d_%H-%M-%S}
+    subdir: ${hydra.job.num}
+  callbacks:
+    summary:
+      _target_: mrbench.progress.SweepSummary
+  help:
+    app_name: mrbench run
+    header: |
+      mrbench run: train and evaluate trials (one seed of one condition each) into runs/.
+      The paper: `mrbench run +experiment=curriculum`; a quick look: `+experiment=smoke`.

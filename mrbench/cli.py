@@ -29,6 +29,49 @@ def main() -> None:
     """mrbench: three camera-driven DQN robots in a ring corridor, with and without curriculum."""
 
 
+@app.command(
+    context_settings={
+        "allow_extra_args": True,
+        "ignore_unknown_options": True,
+        "help_option_names": [],
+    },
+    add_help_option=False,
+)
+def run(ctx: typer.Context) -> None:
+    """Run trials with Hydra: `+experiment=curriculum` is the paper; any Hydra flag works."""
+    from mrbench.app import check_args
+    from mrbench.app import main as hydra_main
+    from mrbench.runs import ConfigMismatch
+
+    args = list(ctx.args)
+    try:
+        check_args(args)
+    except (ConfigError, ConfigMismatch) as err:
+        raise fail(str(err)) from None
+    sys.argv = ["mrbench run", *args]
+    hydra_main()
+
+
+@app.command(name="ls")
+def list_runs(
+    runs_dir: Annotated[Path, typer.Argument(help="the run store to list")] = Path("runs"),
+) -> None:
+    """List every trial under RUNS_DIR: status, steps, last evaluation, age."""
+    from mrbench.runs import list_trials
+
+    if not runs_dir.is_dir():
+        raise fail(f"RUNS_DIR {runs_dir}: no such folder")
+    rows = list_trials(runs_dir)
+    if not rows:
+        typer.echo(f"no trials under {runs_dir}")
+        return
+    header = ("trial", "status", "steps", "last eval (mean test steps)", "age")
+    table = [header, *rows]
+    widths = [max(len(r[i]) for r in table) for i in range(len(header))]
+    for r in table:
+        typer.echo("  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip())
+
+
 @app.command()
 def arena(
     overrides: Annotated[

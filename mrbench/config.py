@@ -152,6 +152,7 @@ class StageCfg:
 @dataclass
 class CurriculumCfg:
     name: str = "none"
+    scale: float = 1.0  # multiplies every fixed stage length (toy-sized experiments)
     stages: list[StageCfg] = field(default_factory=list)
 
 
@@ -170,6 +171,15 @@ class TestCfg:
     jitter_yaw_deg: float = 3.0
 
 
+@dataclass
+class RunCfg:
+    experiment: str = "default"
+    dir: str = "runs"
+    checkpoint_every: int = 2500
+    fresh: bool = False
+    progress_every: float = 10.0
+
+
 SCHEMAS: Final[dict[str, type]] = {
     "arena": ArenaCfg,
     "robots": RobotsCfg,
@@ -179,6 +189,7 @@ SCHEMAS: Final[dict[str, type]] = {
     "curriculum": CurriculumCfg,
     "train": TrainCfg,
     "test": TestCfg,
+    "run": RunCfg,
 }
 DEVICES: Final = ("cpu", "cuda")
 ARENA_KINDS: Final = ("ring", "oval")
@@ -203,13 +214,18 @@ def _check_group_choices(overrides: list[str]) -> None:
             raise ConfigError(f"{key}: unknown option {value!r}; allowed: {', '.join(allowed)}")
 
 
-def compose(overrides: list[str] | None = None) -> DictConfig:
-    """Compose `conf/config.yaml` with Hydra's compose API, then validate it."""
+def compose(overrides: list[str] | None = None, hydra: bool = False) -> DictConfig:
+    """Compose `conf/config.yaml` with Hydra's compose API, then validate it.
+
+    `hydra=True` keeps Hydra's own node (launcher, sweeper, mode) in the result.
+    """
     overrides = list(overrides or [])
     _check_group_choices(overrides)
     try:
         with initialize_config_dir(config_dir=str(CONF_DIR), version_base=None):
-            cfg = hydra_compose(config_name="config", overrides=overrides)
+            cfg = hydra_compose(
+                config_name="config", overrides=overrides, return_hydra_config=hydra
+            )
     except (HydraException, OmegaConfBaseException) as err:
         raise ConfigError(_first_line(err)) from None
     return validate(cfg)
@@ -219,8 +235,10 @@ def _first_line(err: BaseException | None) -> str:
     """Hydra nests its messages; join the first line of each cause into one line."""
     lines: list[str] = []
     while err is not None:
-        text = str(err).strip().splitlines()
+        text = [t.strip() for t in str(err).strip().splitlines() if t.strip()]
         line = text[0].rstrip(".") if text else type(err).__name__
+        if line.endswith(":") and len(text) > 1:  # "… while composing config:" + the cause
+            line = f"{line} {text[1]}"
         if line not in lines:
             lines.append(line)
         err = err.__cause__
@@ -251,6 +269,8 @@ def validate(cfg: DictConfig) -> DictConfig:
     _check_test(cfg.test)
     _check_agent(cfg.agent)
     _check_train(cfg.train)
+    if "run" in cfg:
+        _check_run(cfg.run, int(cfg.train.window))
     _require(str(cfg.device).split(":")[0] in DEVICES, "device", cfg.device, f"one of {DEVICES}")
     threads = cfg.get("threads", 1)
     _require(isinstance(threads, int) and threads >= 1, "threads", threads, "an integer >= 1")
@@ -391,3 +411,19 @@ def _check_agent(agent: Any) -> None:
 def _check_train(train: Any) -> None:
     for key in ("steps", "window", "eval_every", "eval_runs"):
         _require(train[key] >= 1, f"train.{key}", train[key], "an integer >= 1")
+
+
+def _check_run(run: Any, window: int) -> None:
+    every = run.checkpoint_every
+    _require(
+        every >= 1 and every % window == 0,
+        "run.checkpoint_every",
+        every,
+        f"a positive multiple of train.window={window}",
+    )
+    _require(
+        "/" not in run.experiment and run.experiment not in ("", ".", ".."),
+        "run.experiment",
+        run.experiment,
+        "a folder name",
+    )

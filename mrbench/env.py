@@ -120,6 +120,27 @@ class MultiRobotEnv(ParallelEnv):
             self.agents = []
         return obs, rewards, terminations, truncations, infos
 
+    # --- checkpoints -------------------------------------------------------------------
+
+    def state_dict(self) -> dict[str, Any]:
+        """Everything a step depends on but the generator, which its owner saves; numpy arrays."""
+        return {
+            "agents": list(self.agents),
+            "t": self.t,
+            "poses": self.world.poses.copy(),
+            "images": self._images.copy(),
+            "arc": self._arc.copy(),
+            "travelled": self._travelled.copy(),
+        }
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        self.agents = list(state["agents"])
+        self.t = int(state["t"])
+        self.world.place(np.asarray(state["poses"]))
+        self._images = np.asarray(state["images"]).copy()
+        self._arc = np.asarray(state["arc"]).copy()
+        self._travelled = np.asarray(state["travelled"]).copy()
+
     # --- bookkeeping ---------------------------------------------------------------------
 
     def _track_progress(self) -> None:

@@ -47,6 +47,18 @@ class Overtakes:
                 self.best[pair] = level
         return new
 
+    def state_dict(self) -> dict[str, Any]:
+        return {
+            "origin": dict(self.origin),
+            "best": [self.best[p] for p in self.pairs],
+            "base": [self.base[p] for p in self.pairs],
+        }
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        self.origin = dict(state["origin"])
+        self.best = dict(zip(self.pairs, state["best"], strict=True))
+        self.base = dict(zip(self.pairs, state["base"], strict=True))
+
     @property
     def total(self) -> int:
         return sum(self.best[p] - self.base[p] for p in self.pairs)

@@ -7,7 +7,7 @@ from typing import Any
 
 def is_far(sensors: list[float] | tuple[float, ...], far_distance: float) -> bool:
     """SPEC §2: far away when every distance sensor reads at least `far_distance`."""
-    return min(sensors) >= far_distance
+    return bool(min(sensors) >= far_distance)
 
 
 def reward(action: int, far: bool, collision: str | None, cfg: Any) -> float:

@@ -2,13 +2,17 @@
 
 from __future__ import annotations
 
+import io
+
 import numpy as np
 import pandas as pd
 import pytest
+import torch
 
 from mrbench import trial
 from mrbench.config import compose
 from mrbench.evaluate import Evaluator, eval_seed
+from mrbench.runs import from_tensors, to_tensors
 
 TINY = [
     "train.steps=40",
@@ -91,3 +95,33 @@ def _random_policy_steps() -> float:
         lengths.append(steps)
     env.close()
     return float(np.mean(lengths))
+
+
+class _Snapshot(trial.Hook):
+    """Keeps a serialised copy of the state at one checkpoint, as a run folder would."""
+
+    def __init__(self, at: int) -> None:
+        self.at, self.state = at, None
+
+    def on_checkpoint(self, t: trial.Trial) -> None:
+        if t.env_step == self.at:
+            buffer = io.BytesIO()
+            torch.save(to_tensors(t.state_dict()), buffer)
+            self.state = buffer.getvalue()
+
+
+@pytest.mark.parametrize("at", [30, 20])  # mid-stage, and at a stage's end
+def test_resuming_from_a_checkpoint_is_bit_identical(at: int) -> None:
+    overrides = [
+        *TINY,
+        "curriculum=slow_first",
+        "curriculum.stages.0.steps=20",
+        "curriculum.stages.1.steps=10",
+    ]
+    cfg = compose(overrides)
+    snapshot = _Snapshot(at)
+    whole = trial.run(cfg, snapshot)
+    state = from_tensors(torch.load(io.BytesIO(snapshot.state), weights_only=True))
+    resumed = trial.run(compose(overrides), resume=state)
+    pd.testing.assert_frame_equal(whole.train, resumed.train, check_exact=True)
+    pd.testing.assert_frame_equal(whole.evals, resumed.evals, check_exact=True)

@@ -2,6 +2,7 @@
 # its learned parameters) while the two fast robots learn; 6,000 steps later it learns again.
 # Stage 1's steps are extra (SPEC §2): both conditions have train.steps three-robot steps.
 name: slow_first
+scale: 1.0           # multiplies the fixed stage lengths (toy-sized experiments)
 stages:
   - name: slow_alone
     steps: 10000

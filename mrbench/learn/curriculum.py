@@ -26,7 +26,7 @@ def stages(curriculum: Any, agents: list[str], total_steps: int) -> list[Stage]:
     `present: null` means every robot, `learning: null` every robot present. A stage's
     `steps: null` (last stage only) is what remains of `total_steps`, counting only the
     stages where every robot is present, so with and without curriculum both have
-    `total_steps` steps with all robots.
+    `total_steps` steps with all robots. `curriculum.scale` multiplies the fixed lengths.
     """
     raw = list(curriculum.stages)
     if not raw:
@@ -44,6 +44,8 @@ def stages(curriculum: Any, agents: list[str], total_steps: int) -> list[Stage]:
                     f"{key}.steps=None is not allowed: only the last stage may be null"
                 )
             steps = total_steps - full_steps
+        elif isinstance(steps, int):
+            steps = round(steps * float(curriculum.get("scale", 1.0)))
         if not isinstance(steps, int) or steps <= 0:
             raise ConfigError(
                 f"{key}.steps={steps!r} is not allowed: a positive integer "

@@ -105,18 +105,19 @@ class ReplayMemory:
             torch.from_numpy(self.dones[i].astype(np.float32)),
         )
 
+    _ARRAYS = ("frames", "actions", "rewards", "dones", "starts", "open")
+
     def state_dict(self) -> dict[str, Any]:
-        return {
-            "frames": self.frames,
-            "actions": self.actions,
-            "rewards": self.rewards,
-            "dones": self.dones,
-            "starts": self.starts,
-            "open": self.open,
-            "count": self.count,
-        }
+        """The stored part only (a young memory is small); numpy arrays."""
+        n = min(self.count, self.capacity)
+        state: dict[str, Any] = {"count": self.count}
+        for key in self._ARRAYS:
+            array = getattr(self, key)
+            state[key] = array[: n + 1 if key == "frames" else n].copy()
+        return state
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
-        for key in ("frames", "actions", "rewards", "dones", "starts", "open"):
-            getattr(self, key)[...] = np.asarray(state[key])
+        for key in self._ARRAYS:
+            values = np.asarray(state[key])
+            getattr(self, key)[: len(values)] = values
         self.count = int(state["count"])

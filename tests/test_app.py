@@ -1,0 +1,194 @@
+"""`mrbench run` as users type it: experiments, the run store, resume, locks, bad input."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from mrbench.app import expand
+from mrbench.config import compose, group_options
+from mrbench.runs import TrialFolder
+
+TINY = [
+    "train.steps=40",
+    "train.window=10",
+    "train.eval_every=20",
+    "train.eval_runs=2",
+    "test.max_steps=20",
+    "agent.warmup=10",
+    "agent.replay_capacity=100",
+    "agent.batch_size=4",
+    "run.checkpoint_every=10",
+    "run.experiment=t",
+    "curriculum.scale=0.002",  # slow_first: 20 steps alone, 12 frozen
+]
+
+
+def mrbench(tmp: Path, *args: str, runs: Path | None = None) -> subprocess.CompletedProcess:
+    """`mrbench run ARGS` in tmp (Hydra's outputs/ go there), trials into runs (tmp/runs)."""
+    command = [sys.executable, "-m", "mrbench.cli", "run", *args, f"run.dir={runs or tmp / 'runs'}"]
+    return subprocess.run(command, cwd=tmp, capture_output=True, text=True, check=False)
+
+
+def csvs(folder: Path) -> tuple[bytes, bytes]:
+    return (folder / "train.csv").read_bytes(), (folder / "eval.csv").read_bytes()
+
+
+@pytest.mark.parametrize("experiment", group_options("experiment"))
+def test_every_experiment_composes_for_each_of_its_jobs(experiment: str) -> None:
+    jobs = expand([f"+experiment={experiment}"], multirun=False)
+    expected = 20 if experiment == "curriculum" else 4  # seeds × {none, slow_first}
+    assert len(jobs) == expected
+    conditions = set()
+    for job in jobs:
+        cfg = compose(job)
+        assert cfg.run.experiment == experiment
+        conditions.add(cfg.curriculum.name)
+    assert conditions == {"none", "slow_first"}
+
+
+def test_the_paper_experiment_is_the_papers_sizes() -> None:
+    cfg = compose(["+experiment=curriculum", "seed=3", "curriculum=slow_first"])
+    assert cfg.train.steps == 30_000 and cfg.agent.replay_capacity == 100_000
+    assert [s.steps for s in cfg.curriculum.stages][:2] == [10_000, 6_000]
+
+
+def test_smoke_runs_every_trial_and_a_second_run_trains_nothing(tmp_path: Path) -> None:
+    first = mrbench(tmp_path, "+experiment=smoke", *TINY)
+    assert first.returncode == 0, first.stderr[-2000:]
+    folders = sorted((tmp_path / "runs" / "t").glob("*/seed=*"))
+    assert len(folders) == 4
+    for folder in folders:
+        meta = TrialFolder(folder).meta()
+        assert meta["status"] == "complete" and meta["steps_done"] == meta["steps_total"]
+        assert {p.name for p in folder.iterdir()} >= {
+            "config.yaml",
+            "overrides.yaml",
+            "meta.json",
+            "train.csv",
+            "eval.csv",
+            "checkpoints",
+        }
+        assert [p.name for p in (folder / "checkpoints").iterdir()] == ["final.pt"]
+    assert first.stdout.count("complete") == 4
+    before = {f: csvs(f) for f in folders}
+    second = mrbench(tmp_path, "+experiment=smoke", *TINY)
+    assert second.returncode == 0 and second.stdout.count("skipped") == 4
+    assert {f: csvs(f) for f in folders} == before
+
+
+def test_a_killed_trial_resumes_bit_identically(tmp_path: Path) -> None:
+    args = [*TINY[1:-1], "train.steps=160", "curriculum=slow_first", "curriculum.scale=0.003"]
+    whole = mrbench(tmp_path, *args, runs=tmp_path / "whole")
+    assert whole.returncode == 0, whole.stderr[-2000:]
+    (reference,) = (tmp_path / "whole" / "t").glob("*/seed=0")
+
+    runs = tmp_path / "killed"
+    command = [sys.executable, "-m", "mrbench.cli", "run", *args, f"run.dir={runs}"]
+    proc = subprocess.Popen(
+        command, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not list(
+        runs.glob("t/*/seed=0/checkpoints/ckpt-*0050.pt")
+    ):
+        time.sleep(0.02)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    (folder,) = runs.glob("t/*/seed=0")
+    assert TrialFolder(folder).meta()["status"] == "running"  # killed mid-run
+    resumed = mrbench(tmp_path, *args, runs=runs)
+    assert resumed.returncode == 0, resumed.stderr[-2000:]
+    meta = TrialFolder(folder).meta()
+    assert meta["status"] == "complete" and meta["resumed"]
+    assert csvs(folder) == csvs(reference)
+
+
+def test_a_corrupt_checkpoint_falls_back_to_the_one_before(tmp_path: Path) -> None:
+    folder = TrialFolder(tmp_path / "trial")
+    folder.save_checkpoint({"env_step": 10}, 10)
+    newest = folder.save_checkpoint({"env_step": 20}, 20)
+    newest.write_bytes(newest.read_bytes()[:50])  # truncated
+    warnings: list[str] = []
+    assert folder.load_checkpoint(warn=warnings.append)["env_step"] == 10
+    assert str(newest) in warnings[0]
+
+
+def test_a_locked_folder_is_reported_busy_and_left_alone(tmp_path: Path) -> None:
+    cfg = compose([*TINY, f"run.dir={tmp_path / 'runs'}"])
+    from mrbench.runs import trial_dir
+
+    folder = TrialFolder(trial_dir(cfg, TINY))
+    with folder.lock():
+        result = mrbench(tmp_path, *TINY)
+    assert result.returncode == 0
+    assert "busy" in result.stdout
+    assert {p.name for p in folder.path.iterdir()} == {".lock"}
+
+
+def test_a_folder_of_another_config_is_refused(tmp_path: Path) -> None:
+    assert mrbench(tmp_path, *TINY).returncode == 0
+    (folder,) = (tmp_path / "runs" / "t").glob("*/seed=0")
+    stored = folder / "config.yaml"
+    stored.write_text(stored.read_text().replace("gamma: 0.95", "gamma: 0.9"))
+    before = csvs(folder)
+    result = mrbench(tmp_path, *TINY)
+    assert result.returncode == 2
+    (line,) = result.stderr.strip().splitlines()
+    assert "agent.gamma" in line and "run.fresh=true" in line
+    assert csvs(folder) == before
+    again = mrbench(tmp_path, *TINY, "run.fresh=true")
+    assert again.returncode == 0 and "complete" in again.stdout
+
+
+def test_a_failing_trial_does_not_stop_the_sweep(tmp_path: Path) -> None:
+    result = mrbench(tmp_path, "-m", "device=cpu,cuda", *TINY)  # no CUDA here: it fails
+    assert result.returncode == 1
+    lines = [line for line in result.stdout.splitlines() if "seed=0" in line]
+    assert any("device=cuda" in line and "failed" in line for line in lines)
+    assert any("device=cuda" not in line and "complete" in line for line in lines)
+    (failed,) = (tmp_path / "runs" / "t").glob("*device=cuda*/seed=0")
+    meta = TrialFolder(failed).meta()
+    assert meta["status"] == "failed" and meta["error"]
+
+
+@pytest.mark.parametrize(
+    ("args", "named"),
+    [
+        (["arena=hexagon"], "arena: unknown option 'hexagon'"),
+        (["agent.nope=1"], "agent.nope"),
+        (["agent.gamma=1.5"], "agent.gamma"),
+        (["reward.profit_sharing.beta=-0.1"], "reward.profit_sharing.beta"),
+        (["train.steps=0"], "train.steps"),
+        (["seed=1.5"], "seed"),
+        (["robots=equal", "curriculum=slow_first"], "unknown robot 'slow'"),
+        (["-m", "seed=0,1", "agent.gamma=2"], "agent.gamma"),
+        (["+experiment=paper"], "experiment: unknown option 'paper'"),
+    ],
+)
+def test_bad_input_is_one_line_exit_2_and_nothing_under_runs(
+    tmp_path: Path, args: list[str], named: str
+) -> None:
+    result = mrbench(tmp_path, *TINY, *args)
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and named in lines[0], result.stderr
+    assert not (tmp_path / "runs").exists() and not (tmp_path / "outputs").exists()
+
+
+def test_same_seed_same_metrics_across_launchers_and_a_reused_worker(tmp_path: Path) -> None:
+    # joblib with one worker runs both seeds in the same process, one after the other.
+    joblib = mrbench(
+        tmp_path, "-m", "seed=3,4", "hydra.launcher.n_jobs=1", *TINY, runs=tmp_path / "j"
+    )
+    basic = mrbench(tmp_path, "seed=4", "hydra/launcher=basic", *TINY, runs=tmp_path / "b")
+    assert joblib.returncode == 0 and basic.returncode == 0, joblib.stderr[-2000:]
+    (a,) = (tmp_path / "j" / "t").glob("*/seed=4")
+    (b,) = (tmp_path / "b" / "t").glob("*/seed=4")
+    assert csvs(a) == csvs(b)
