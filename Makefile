@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 
 .DEFAULT_GOAL := help
-.PHONY: help setup test test-all lint format clean arena smoke reproduce
+.PHONY: help setup test test-all lint format clean arena smoke reproduce report
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  %-10s %s\n", $$1, $$2}'
@@ -43,8 +43,12 @@ arena: setup  ## draw the default world to reports/arena.png
 smoke: setup  ## the smoke experiment: the whole pipeline at toy size (about a minute)
 	$(BIN)/mrbench run +experiment=smoke
 
-reproduce: setup  ## the paper: 10 seeds x {no curriculum, curriculum} into runs/curriculum/
+reproduce: setup  ## the paper: 10 seeds x {no curriculum, curriculum} into runs/, then the report
 	$(BIN)/mrbench run +experiment=curriculum
+	$(BIN)/mrbench report runs/curriculum --out reports
+
+report: setup  ## rebuild reports/<experiment>/ (figures, CSVs, summary.md) from runs/
+	$(BIN)/mrbench report runs --out reports
 
 clean:  ## remove the venv, caches and run outputs (keeps runs/.gitkeep)
 	rm -rf $(VENV) .pytest_cache .ruff_cache *.egg-info

@@ -130,6 +130,10 @@ class StoreHook(trial_lib.Hook):
     def on_step(self, trial: trial_lib.Trial, actions: dict, infos: dict) -> None:
         self.progress.update(trial.env_step)
 
+    def on_eval(self, trial: trial_lib.Trial, rows: list, trace: Any) -> None:
+        if trace is not None:
+            self.folder.write_trace(trial.evaluations - 1, trace)
+
     def on_checkpoint(self, trial: trial_lib.Trial) -> None:
         if trial.env_step % self.cfg.run.checkpoint_every:
             return

@@ -73,6 +73,31 @@ def list_runs(
 
 
 @app.command()
+def report(
+    runs_dirs: Annotated[
+        list[Path] | None, typer.Argument(help="run stores or experiment folders (default: runs)")
+    ] = None,
+    out: Annotated[
+        Path, typer.Option(help="where the report goes, one folder per experiment")
+    ] = Path("reports"),
+) -> None:
+    """Regenerate the paper's figures and a summary with statistics from run folders."""
+    from mrbench.report.aggregate import ReportError, load
+    from mrbench.report.summary import report as write_report
+
+    try:
+        experiments = load(runs_dirs or [Path("runs")])
+    except ReportError as err:
+        raise fail(str(err)) from None
+    for name, exp in sorted(experiments.items()):
+        if not exp.conditions:
+            typer.echo(f"{name}: no complete trial, skipped", err=True)
+            continue
+        for path in write_report(exp, out / name):
+            typer.echo(str(path))
+
+
+@app.command()
 def arena(
     overrides: Annotated[
         list[str] | None, typer.Argument(help="Hydra overrides, e.g. arena=oval robots=equal")

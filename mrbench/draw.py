@@ -28,7 +28,8 @@ def _box_patch(b: Box, **style: Any) -> Polygon:
     return Polygon([(b.x + c * u - s * v, b.y + s * u + c * v) for u, v in corners], **style)
 
 
-def _draw_arena(ax: plt.Axes, arena: Arena) -> None:
+def draw_corridor(ax: plt.Axes, arena: Arena) -> None:
+    """Road, walls, centre line and start points of `arena`, from above."""
     (ax_, ay), t = arena.outer, arena.wall_thickness
     ax.add_patch(Rectangle((-ax_ - t, -ay - t), 2 * (ax_ + t), 2 * (ay + t), color="0.85", lw=0))
     for plate in arena.road_plates():
@@ -83,7 +84,7 @@ def draw_arena(env: MultiRobotEnv, seed: int, out: Path) -> Path:
     fig = plt.figure(figsize=(11, max(4.2, 1.6 * n)), constrained_layout=True)
     grid = fig.add_gridspec(n, 2, width_ratios=[2.2, 1])
     top = fig.add_subplot(grid[:, 0])
-    _draw_arena(top, env.arena)
+    draw_corridor(top, env.arena)
     _draw_robots(top, env, infos)
     (ox, oy), t = env.arena.outer, env.arena.wall_thickness
     top.set(

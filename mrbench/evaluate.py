@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any, Final
 
 import numpy as np
@@ -24,6 +25,39 @@ def eval_seed(k: int, j: int) -> int:
     return int(np.random.SeedSequence([EVAL_ENTROPY, k, j]).generate_state(1)[0])
 
 
+@dataclass
+class Trace:
+    """Every step of every test run of one evaluation; steps after a run ended are NaN/0."""
+
+    agents: list[str]
+    steps: np.ndarray  # (R,) int: steps survived
+    poses: np.ndarray  # (R, T+1, N, 3) float32 x, y, yaw; row 0 is the start
+    sensors: np.ndarray  # (R, T+1, N, K) float32 m
+    images: np.ndarray  # (R, T+1, N, H, W) uint8: each robot's current camera image
+    collisions: list[list[tuple[int, str, str]]]  # per run: (step, agent, wall/robot)
+
+    @classmethod
+    def empty(cls, agents: list[str], runs: int, steps: int, sensors: int, shape: tuple) -> Trace:
+        n = len(agents)
+        return cls(
+            agents,
+            np.zeros(runs, np.int64),
+            np.full((runs, steps + 1, n, 3), np.nan, np.float32),
+            np.full((runs, steps + 1, n, sensors), np.nan, np.float32),
+            np.zeros((runs, steps + 1, n, *shape), np.uint8),
+            [[] for _ in range(runs)],
+        )
+
+    def record(self, j: int, t: int, obs: dict, infos: dict) -> None:
+        for i, a in enumerate(self.agents):
+            self.poses[j, t, i] = infos[a]["pose"]
+            self.sensors[j, t, i] = infos[a]["sensors"]
+            self.images[j, t, i] = obs[a][0]
+            if infos[a]["collision"]:
+                self.collisions[j].append((t, a, infos[a]["collision"]))
+        self.steps[j] = t
+
+
 class Evaluator:
     """`runs` test worlds for one set of present robots, built once and reused."""
 
@@ -38,9 +72,25 @@ class Evaluator:
         for env in self.envs:
             env.close()
 
-    def run(self, k: int, learners: Mapping[str, DQNAgent]) -> list[dict[str, Any]]:
-        """Evaluation k: every test run to its end; one row per run."""
+    def run(
+        self, k: int, learners: Mapping[str, DQNAgent], trace: bool = False
+    ) -> tuple[list[dict[str, Any]], Trace | None]:
+        """Evaluation k: every test run to its end; one row per run, and the whole runs
+        step by step when `trace` (for trajectories and recordings)."""
         obs, last, rows, counters = [], [], [], []
+        env0 = self.envs[0]
+        shape = env0.observation_space(self.present[0]).shape[1:]
+        traced = (
+            Trace.empty(
+                self.present,
+                len(self.envs),
+                int(env0.cfg.test.max_steps),
+                len(env0.world.sensor_angles),
+                shape,
+            )
+            if trace
+            else None
+        )
         for j, env in enumerate(self.envs):
             o, infos = env.reset(seed=eval_seed(k, j))
             counter = Overtakes(self.speeds, self.length)
@@ -48,6 +98,8 @@ class Evaluator:
             obs.append(o)
             last.append(infos)
             counters.append(counter)
+            if traced is not None:
+                traced.record(j, 0, o, infos)
             rows.append(
                 {"run": j, "steps": 0, "ended_by": "", "end": "none"}
                 | {f"reward_{a}": 0.0 for a in self.present}
@@ -67,6 +119,8 @@ class Evaluator:
                 counters[j].update(infos)
                 row = rows[j]
                 row["steps"] += 1
+                if traced is not None:
+                    traced.record(j, row["steps"], o, infos)
                 for a in self.present:
                     row[f"reward_{a}"] += rewards[a]
                     if infos[a]["collision"] and not row["ended_by"]:
@@ -79,4 +133,4 @@ class Evaluator:
                 row[f"distance_{a}"] = infos[a]["s"]
                 row[f"laps_{a}"] = math.floor(infos[a]["s"] / self.length)
             row["overtakes"] = counter.total
-        return rows
+        return rows, traced

@@ -247,6 +247,28 @@ class TrialFolder:
         for name, rows in (("train.csv", train_rows), ("eval.csv", eval_rows)):
             atomic_write(self.path / name, pd.DataFrame(rows).to_csv(index=False))
 
+    def write_trace(self, k: int, trace: Any) -> Path:
+        """Evaluation k's test runs step by step (poses, ends), for the report's drawings."""
+        hits = [
+            (j, t, trace.agents.index(a), kind)
+            for j, c in enumerate(trace.collisions)
+            for t, a, kind in c
+        ]
+        buffer = io.BytesIO()
+        np.savez_compressed(
+            buffer,
+            agents=np.array(trace.agents),
+            steps=trace.steps,
+            poses=trace.poses,  # (R, T+1, N, 3) float32, NaN after a run's end
+            hit_run=np.array([h[0] for h in hits], np.int64),
+            hit_step=np.array([h[1] for h in hits], np.int64),
+            hit_agent=np.array([h[2] for h in hits], np.int64),
+            hit_kind=np.array([h[3] for h in hits], dtype="U5"),
+        )
+        path = self.path / "trajectories" / f"eval-{k:04d}.npz"
+        atomic_write(path, buffer.getvalue())
+        return path
+
     # checkpoints
     def save_checkpoint(self, state: dict[str, Any], step: int) -> Path:
         buffer = io.BytesIO()

@@ -18,7 +18,7 @@ import torch
 from omegaconf import DictConfig, OmegaConf
 
 from mrbench.env import MultiRobotEnv
-from mrbench.evaluate import Evaluator
+from mrbench.evaluate import Evaluator, Trace
 from mrbench.learn.curriculum import Stage, stages
 from mrbench.learn.dqn import DQNAgent, Mode
 from mrbench.metrics import Overtakes, Window
@@ -44,7 +44,8 @@ class Hook:
 
     def on_window(self, trial: Trial, row: dict[str, Any]) -> None: ...
 
-    def on_eval(self, trial: Trial, rows: list[dict[str, Any]]) -> None: ...
+    def on_eval(self, trial: Trial, rows: list[dict[str, Any]], trace: Trace | None) -> None:
+        """`trace` holds every step of the runs for the traced evaluations, else None."""
 
     def on_checkpoint(self, trial: Trial) -> None:
         """After a step that ends a window (and its evaluation): a safe point to save."""
@@ -250,7 +251,20 @@ def _close_window(trial: Trial, window: Window, hook: Hook) -> None:
 
 def _evaluate(trial: Trial, evaluator: Evaluator, hook: Hook) -> None:
     k = trial.evaluations
-    rows = [{"eval": k, **_context(trial), **r} for r in evaluator.run(k, trial.learners)]
+    runs, trace = evaluator.run(k, trial.learners, trace=k in traced_evaluations(trial.cfg))
+    rows = [{"eval": k, **_context(trial), **r} for r in runs]
     trial.evaluations += 1
     trial.eval_rows.extend(rows)
-    hook.on_eval(trial, rows)
+    hook.on_eval(trial, rows, trace)
+
+
+def evaluation_steps(cfg: DictConfig) -> list[int]:
+    """The environment steps after which the trial evaluates (§4.1)."""
+    every, warmup = int(cfg.train.eval_every), int(cfg.agent.warmup)
+    return [s for s in range(every, total_steps(cfg) + 1, every) if s >= warmup]
+
+
+def traced_evaluations(cfg: DictConfig) -> set[int]:
+    """The evaluations kept step by step: the first, the middle and the last."""
+    n = len(evaluation_steps(cfg))
+    return {0, n // 2, n - 1} if n else set()

@@ -1,0 +1,178 @@
+"""`mrbench report` on tiny synthetic run stores whose numbers are known."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+from mrbench.config import compose
+from mrbench.report.aggregate import ReportError, load
+from mrbench.report.summary import report
+from mrbench.runs import stored_config
+
+AGENTS = "slow,fast_1,fast_2"
+
+
+def make_trial(
+    root: Path,
+    condition: str,
+    seed: int,
+    wall: list[int],
+    robot: list[int],
+    test_steps: list[float],
+    overtakes: float = 0.0,
+    status: str = "complete",
+    gamma: float = 0.95,
+) -> Path:
+    """A trial folder as the pipeline writes it, with the given per-window and per-eval numbers."""
+    curriculum = condition.split("=", 1)[1]
+    cfg = compose([f"curriculum={curriculum}", f"seed={seed}", f"agent.gamma={gamma}"])
+    folder = root / "exp" / condition / f"seed={seed}"
+    folder.mkdir(parents=True)
+    (folder / "config.yaml").write_text(yaml.safe_dump(stored_config(cfg)))
+    meta = {"status": status, "steps_done": 500 * len(wall), "steps_total": 500 * len(wall)}
+    (folder / "meta.json").write_text(json.dumps(meta))
+    steps = [500 * (i + 1) for i in range(len(wall))]
+    pd.DataFrame(
+        {
+            "env_step": steps,
+            "multi_step": steps,
+            "stage": "all",
+            "present": AGENTS,
+            "wall": wall,
+            "robot": robot,
+        }
+    ).to_csv(folder / "train.csv", index=False)
+    rows = [
+        {
+            "eval": k,
+            "env_step": 500 * (k + 1),
+            "multi_step": 500 * (k + 1),
+            "stage": "all",
+            "present": AGENTS,
+            "run": j,
+            "steps": s,
+            "end": "wall",
+            "overtakes": overtakes,
+        }
+        for k, s in enumerate(test_steps)
+        for j in range(2)
+    ]
+    pd.DataFrame(rows).to_csv(folder / "eval.csv", index=False)
+    return folder
+
+
+@pytest.fixture
+def store(tmp_path: Path) -> Path:
+    runs = tmp_path / "runs"
+    make_trial(runs, "curriculum=none", 0, [10, 4, 2, 2], [1, 6, 8, 2], [50, 100, 150, 200])
+    make_trial(runs, "curriculum=none", 1, [8, 2, 2, 0], [3, 4, 6, 0], [70, 120, 170, 220])
+    make_trial(
+        runs,
+        "curriculum=slow_first",
+        0,
+        [5, 1, 1, 0],
+        [2, 2, 1, 0],
+        [300, 400, 450, 500],
+        overtakes=1,
+    )
+    make_trial(
+        runs,
+        "curriculum=slow_first",
+        1,
+        [5, 1, 1, 0],
+        [2, 2, 1, 0],
+        [320, 420, 470, 480],
+        overtakes=2,
+    )
+    return runs
+
+
+def test_figure_tables_are_the_means_over_seeds(store: Path, tmp_path: Path) -> None:
+    report(load([store])["exp"], tmp_path / "out")
+    fig6 = pd.read_csv(tmp_path / "out" / "fig6_collisions.csv", index_col=0)
+    assert fig6["wall_mean"].tolist() == [9.0, 3.0, 2.0, 1.0]
+    assert fig6["robot_mean"].tolist() == [2.0, 5.0, 7.0, 1.0]
+    assert (fig6["wall_low"] <= fig6["wall_mean"]).all() and (
+        fig6["wall_mean"] <= fig6["wall_high"]
+    ).all()
+    fig9 = pd.read_csv(tmp_path / "out" / "fig9_curriculum.csv")
+    without = fig9[fig9["condition"] == "without curriculum"]["steps_mean"].tolist()
+    assert without == [60.0, 110.0, 160.0, 210.0]
+    for name in (
+        "fig6_collisions.png",
+        "fig6_collisions.svg",
+        "fig9_curriculum.svg",
+        "overtakes.png",
+        "trajectory.png",
+        "summary.md",
+    ):
+        assert (tmp_path / "out" / name).stat().st_size > 0
+
+
+def test_verdicts_follow_the_data(store: Path, tmp_path: Path) -> None:
+    report(load([store])["exp"], tmp_path / "a")
+    summary = (tmp_path / "a" / "summary.md").read_text()
+    # walls halve at step 1,000 (9 → 3), robots at 2,000 (peak 7 at 1,500 → 1 at 2,000)
+    assert "(a) wall collisions fall before robot collisions: **reproduced**" in summary
+    assert "(b) fast robots overtake the slow one: **reproduced**" in summary
+    # n = 2 against 2 cannot reach p < 0.05 with Mann–Whitney: inconclusive, P = 1.00
+    assert "(c) the curriculum speeds learning up: **inconclusive**" in summary
+    assert "P(curriculum learns faster) = 1.00" in summary
+
+    flipped = tmp_path / "flipped"
+    make_trial(flipped, "curriculum=none", 0, [1, 2, 8, 9], [10, 4, 2, 2], [50, 100, 150, 200])
+    make_trial(flipped, "curriculum=none", 1, [1, 2, 8, 9], [10, 4, 2, 2], [50, 100, 150, 200])
+    report(load([flipped])["exp"], tmp_path / "b")
+    summary = (tmp_path / "b" / "summary.md").read_text()
+    assert (
+        "(a) wall collisions fall before robot collisions: **inconclusive**" in summary
+    )  # walls never fall
+    assert "(b) fast robots overtake the slow one: **not reproduced**" in summary
+
+
+def test_partial_and_mismatched_trials_are_named_not_pooled(store: Path, tmp_path: Path) -> None:
+    make_trial(store, "curriculum=none", 2, [1], [1], [10], status="running")
+    make_trial(store, "curriculum=none", 3, [1, 1, 1, 1], [1, 1, 1, 1], [10, 10, 10, 10], gamma=0.9)
+    exp = load([store])["exp"]
+    assert exp.conditions["curriculum=none"].seeds == [0, 1]
+    excluded = dict(exp.excluded)
+    assert "running at step 500 of 500" in excluded["exp/curriculum=none/seed=2"]
+    assert "agent.gamma" in excluded["exp/curriculum=none/seed=3"]
+    report(exp, tmp_path / "out")
+    summary = (tmp_path / "out" / "summary.md").read_text()
+    assert "excluded `exp/curriculum=none/seed=3`" in summary and "not pooled" in summary
+
+
+def test_an_empty_folder_is_a_clear_error(tmp_path: Path) -> None:
+    with pytest.raises(ReportError, match="no trial folders"):
+        load([tmp_path])
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "mrbench.cli",
+            "report",
+            str(tmp_path),
+            "--out",
+            str(tmp_path / "r"),
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "r").exists()
+
+
+def test_the_report_is_rebuilt_identically(store: Path, tmp_path: Path) -> None:
+    exp = load([store])["exp"]
+    first = {p.name: p.read_bytes() for p in report(exp, tmp_path / "one")}
+    second = {p.name: p.read_bytes() for p in report(load([store])["exp"], tmp_path / "two")}
+    assert first == second
