@@ -34,6 +34,7 @@ run:
   checkpoint_every: 2500  # steps; a multiple of train.window
   fresh: false            # true: start an existing trial folder over
   progress_every: 10.0    # seconds between progress lines (only on a terminal)
+  record_every: 10        # recording.rrd: every n-th training step (0: no recording)
 
 hydra:
   job:

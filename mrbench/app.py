@@ -11,6 +11,7 @@ from __future__ import annotations
 import os
 import time
 import traceback
+import uuid
 from itertools import product
 from pathlib import Path
 from typing import Any
@@ -24,6 +25,7 @@ from omegaconf import DictConfig, OmegaConf
 from mrbench import trial as trial_lib
 from mrbench.config import CONF_DIR, ConfigError, compose, validate
 from mrbench.progress import Progress, append_result
+from mrbench.record import Recorder
 from mrbench.runs import Busy, CheckpointError, ConfigMismatch, TrialFolder, trial_dir
 
 # Hydra flags that take a value (the value is not an override).
@@ -118,28 +120,38 @@ def _task_overrides(overrides: list[str]) -> list[str]:
 
 
 class StoreHook(trial_lib.Hook):
-    """Checkpoints and tables into the trial folder; progress on the terminal."""
+    """Checkpoints, tables and the recording into the trial folder; progress on the terminal."""
 
-    def __init__(self, folder: TrialFolder, cfg: DictConfig, progress: Progress) -> None:
-        self.folder, self.cfg, self.progress = folder, cfg, progress
-        self.trial: trial_lib.Trial | None = None
-
-    def on_stage(self, trial: trial_lib.Trial) -> None:
-        self.trial = trial
+    def __init__(
+        self, folder: TrialFolder, cfg: DictConfig, progress: Progress, recorder: Recorder | None
+    ) -> None:
+        self.folder, self.cfg, self.progress, self.recorder = folder, cfg, progress, recorder
 
     def on_step(self, trial: trial_lib.Trial, actions: dict, infos: dict) -> None:
         self.progress.update(trial.env_step)
+        if self.recorder is not None:
+            self.recorder.on_step(trial.env_step, list(trial.stage.present), trial.obs, infos)
+
+    def on_window(self, trial: trial_lib.Trial, row: dict) -> None:
+        if self.recorder is not None:
+            self.recorder.on_window(trial.env_step, row)
 
     def on_eval(self, trial: trial_lib.Trial, rows: list, trace: Any) -> None:
         if trace is not None:
             self.folder.write_trace(trial.evaluations - 1, trace)
+            if self.recorder is not None:
+                self.recorder.on_eval(trial.evaluations - 1, trace)
 
     def on_checkpoint(self, trial: trial_lib.Trial) -> None:
         if trial.env_step % self.cfg.run.checkpoint_every:
             return
+        if self.recorder is not None:
+            self.recorder.close()  # the part up to here is on disk before the checkpoint is
         self.folder.save_checkpoint(trial.state_dict(), trial.env_step)
         self.folder.write_tables(trial.train_rows, trial.eval_rows)
         self.folder.write_meta(steps_done=trial.env_step)
+        if self.recorder is not None:
+            self.recorder.start(trial.env_step)
 
 
 def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
@@ -164,7 +176,13 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
             progress = Progress(
                 name, total, float(cfg.run.progress_every), (state or {}).get("env_step", 0)
             )
-            hook = StoreHook(folder, cfg, progress)
+            recorder = None
+            if cfg.run.record_every:
+                recorder = Recorder(
+                    folder.path, cfg, str(uuid.uuid5(uuid.NAMESPACE_URL, str(folder.path)))
+                )
+                recorder.start((state or {}).get("env_step", 0))
+            hook = StoreHook(folder, cfg, progress, recorder)
             try:
                 outcome = trial_lib.run(cfg, hook, resume=state)
             except Exception as err:
@@ -178,6 +196,8 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
                 raise
             folder.write_tables(outcome.train.to_dict("records"), outcome.evals.to_dict("records"))
             folder.finish(outcome.learners)
+            if recorder is not None:
+                recorder.finish()
             folder.write_meta(status="complete", ended=_now(), steps_done=total)
             return _summary(
                 folder, result | {"status": "complete", "wall_s": time.monotonic() - started}

@@ -98,6 +98,47 @@ def report(
 
 
 @app.command()
+def view(
+    run_dir: Annotated[
+        Path, typer.Argument(help="a trial folder (runs/<experiment>/<condition>/seed=<k>)")
+    ],
+    web: Annotated[
+        bool, typer.Option(help="serve the web viewer (for a machine without a display)")
+    ] = False,
+    save: Annotated[
+        Path | None, typer.Option(help="write recording and blueprint to one .rrd instead")
+    ] = None,
+) -> None:
+    """Open a trial's recording in the rerun viewer, laid out for it (analytics off)."""
+    import subprocess
+    import tempfile
+
+    import yaml
+
+    from mrbench.record import RECORDING, _rerun, disable_analytics, save_blueprint
+
+    recording = run_dir / RECORDING
+    if not recording.is_file():
+        raise fail(f"RUN_DIR {run_dir}: no {RECORDING} (is it a trial folder of `mrbench run`?)")
+    agents = list(yaml.safe_load((run_dir / "config.yaml").read_text())["robots"]["agents"])
+    with tempfile.TemporaryDirectory() as tmp:
+        layout = save_blueprint(Path(tmp) / "mrbench.rbl", agents)
+        if save is not None:
+            if save.suffix != ".rrd":
+                raise fail(f"--save {save}: must end in .rrd")
+            save.parent.mkdir(parents=True, exist_ok=True)
+            command = [_rerun(), "rrd", "merge", str(recording), str(layout), "-o", str(save)]
+            subprocess.run(command, check=True, capture_output=True)
+            typer.echo(str(save))
+            return
+        disable_analytics()
+        command = [_rerun(), *(["--web-viewer"] if web else []), str(recording), str(layout)]
+        code = subprocess.run(command, check=False).returncode
+    if code:
+        raise typer.Exit(code)
+
+
+@app.command()
 def arena(
     overrides: Annotated[
         list[str] | None, typer.Argument(help="Hydra overrides, e.g. arena=oval robots=equal")

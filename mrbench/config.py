@@ -178,6 +178,7 @@ class RunCfg:
     checkpoint_every: int = 2500
     fresh: bool = False
     progress_every: float = 10.0
+    record_every: int = 10
 
 
 SCHEMAS: Final[dict[str, type]] = {
@@ -421,6 +422,7 @@ def _check_run(run: Any, window: int) -> None:
         every,
         f"a positive multiple of train.window={window}",
     )
+    _require(run.record_every >= 0, "run.record_every", run.record_every, ">= 0 (0: no recording)")
     _require(
         "/" not in run.experiment and run.experiment not in ("", ".", ".."),
         "run.experiment",

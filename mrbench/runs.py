@@ -31,6 +31,8 @@ import torch
 from omegaconf import DictConfig, OmegaConf
 
 CHECKPOINTS_KEPT: Final[int] = 2
+_UMASK: Final[int] = os.umask(0o022)
+os.umask(_UMASK)
 PACKAGES: Final = ("mrbench", "torch", "pybullet", "numpy", "pandas", "hydra-core", "rerun-sdk")
 NOT_CONDITION: Final = ("seed", "experiment", "run.", "hydra.", "hydra/")  # override prefixes
 
@@ -94,6 +96,7 @@ def atomic_write(path: Path, data: bytes | str) -> None:
     raw = data.encode() if isinstance(data, str) else data
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
+        os.fchmod(fd, 0o666 & ~_UMASK)  # mkstemp makes 0600; keep the user's usual mode
         with os.fdopen(fd, "wb") as f:
             f.write(raw)
             f.flush()

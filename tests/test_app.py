@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -10,6 +11,7 @@ import time
 from pathlib import Path
 
 import pytest
+from rerun.chunk import RrdReader
 
 from mrbench.app import expand
 from mrbench.config import compose, group_options
@@ -108,6 +110,23 @@ def test_a_killed_trial_resumes_bit_identically(tmp_path: Path) -> None:
     meta = TrialFolder(folder).meta()
     assert meta["status"] == "complete" and meta["resumed"]
     assert csvs(folder) == csvs(reference)
+    # The recording, too, is the uninterrupted one's, not two halves.
+    assert recording_content(folder / "recording.rrd") == recording_content(
+        reference / "recording.rrd"
+    )
+
+
+def recording_content(path: Path) -> dict[str, list[str]]:
+    """Every logged row per entity, without row ids and wall-clock times (chunking is timing)."""
+    rows: dict[str, list[str]] = {}
+    for chunk in RrdReader(path).stream():
+        batch = chunk.to_record_batch()
+        keep = [n for n in batch.schema.names if n not in ("rerun.controls.RowId", "log_time")]
+        for row in batch.select(keep).to_pylist():
+            rows.setdefault(str(chunk.entity_path), []).append(
+                json.dumps(row, sort_keys=True, default=str)
+            )
+    return {entity: sorted(values) for entity, values in rows.items()}
 
 
 def test_a_corrupt_checkpoint_falls_back_to_the_one_before(tmp_path: Path) -> None:
