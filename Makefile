@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 
 .DEFAULT_GOAL := help
-.PHONY: help setup test test-all lint format clean arena smoke reproduce report
+.PHONY: help setup test test-all lint format clean arena smoke reproduce report bench
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  %-10s %s\n", $$1, $$2}'
@@ -49,6 +49,9 @@ reproduce: setup  ## the paper: 10 seeds x {no curriculum, curriculum} into runs
 
 report: setup  ## rebuild reports/<experiment>/ (figures, CSVs, summary.md) from runs/
 	$(BIN)/mrbench report runs --out reports
+
+bench: setup  ## measure the real code's speed and project the paper experiment (reports/bench.json)
+	$(BIN)/mrbench bench --json reports/bench.json
 
 clean:  ## remove the venv, caches and run outputs (keeps runs/.gitkeep)
 	rm -rf $(VENV) .pytest_cache .ruff_cache *.egg-info

@@ -139,6 +139,26 @@ def view(
 
 
 @app.command()
+def bench(
+    json_out: Annotated[
+        Path | None, typer.Option("--json", help="also write the results as JSON")
+    ] = None,
+    steps: Annotated[int, typer.Option(help="steps of each short trial")] = 150,
+) -> None:
+    """Measure update, acting, evaluation, camera, short trials; project the paper's cost."""
+    import json
+
+    from mrbench.bench import bench as run_bench
+    from mrbench.bench import table
+
+    results = run_bench(steps)
+    typer.echo(table(results))
+    if json_out is not None:
+        json_out.parent.mkdir(parents=True, exist_ok=True)
+        json_out.write_text(json.dumps(results, indent=2, sort_keys=True) + "\n")
+
+
+@app.command()
 def arena(
     overrides: Annotated[
         list[str] | None, typer.Argument(help="Hydra overrides, e.g. arena=oval robots=equal")

@@ -118,7 +118,7 @@ class OptimizerCfg:
     lr: float = 2.5e-4
     alpha: float = 0.95
     momentum: float = 0.0
-    eps: float = 0.01
+    eps: float = 1e-4
 
 
 @dataclass
@@ -136,6 +136,7 @@ class AgentCfg:
     batch_size: int = 32
     replay_capacity: int = 100_000
     warmup: int = 500
+    precision: str = "fp32"
     epsilon: EpsilonCfg = field(default_factory=EpsilonCfg)
     optimizer: OptimizerCfg = field(default_factory=OptimizerCfg)
     network: NetworkCfg = field(default_factory=NetworkCfg)
@@ -193,6 +194,7 @@ SCHEMAS: Final[dict[str, type]] = {
     "run": RunCfg,
 }
 DEVICES: Final = ("cpu", "cuda")
+PRECISIONS: Final = ("fp32", "bf16")
 ARENA_KINDS: Final = ("ring", "oval")
 CAMERA_BACKENDS: Final = ("pybullet",)
 
@@ -397,6 +399,9 @@ def _check_agent(agent: Any) -> None:
         _require(agent[key] >= 1, f"agent.{key}", agent[key], "an integer >= 1")
     _require(agent.replay_capacity >= 2, "agent.replay_capacity", agent.replay_capacity, ">= 2")
     _require(agent.warmup >= 1, "agent.warmup", agent.warmup, "an integer >= 1")
+    _require(
+        agent.precision in PRECISIONS, "agent.precision", agent.precision, f"one of {PRECISIONS}"
+    )
     eps = agent.epsilon
     for key in ("start", "end"):
         _require(0 <= eps[key] <= 1, f"agent.epsilon.{key}", eps[key], "a probability in [0, 1]")

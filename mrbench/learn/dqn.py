@@ -91,14 +91,20 @@ class DQNAgent:
             return None
         return self.update()
 
+    def _autocast(self) -> torch.autocast:
+        """`agent.precision=bf16`: bf16 matmuls (AMX where the CPU has it), fp32 weights."""
+        bf16 = str(self.cfg.get("precision", "fp32")) == "bf16"
+        return torch.autocast(self.device.type, dtype=torch.bfloat16, enabled=bf16)
+
     def update(self) -> float:
         """One minibatch step on the Huber loss of eq. 2–3; refresh the target every C."""
         batch = self.replay.sample(int(self.cfg.batch_size), self.rng)
         obs = batch.obs.to(self.device)
         actions = batch.actions.to(self.device)
-        q = self.q(obs).gather(1, actions[:, None]).squeeze(1)
-        with torch.no_grad():
-            best = self.target(batch.next_obs.to(self.device)).max(dim=1).values
+        with self._autocast():
+            q = self.q(obs).gather(1, actions[:, None]).squeeze(1).float()
+            with torch.no_grad():
+                best = self.target(batch.next_obs.to(self.device)).max(dim=1).values.float()
             dones = batch.dones.to(self.device)
             y = batch.rewards.to(self.device) + self.cfg.gamma * (1.0 - dones) * best
         loss = F.smooth_l1_loss(q, y)  # eq. 3: ½δ² for |δ| < 1, |δ| − ½ otherwise

@@ -17,7 +17,7 @@ class RMSpropGraves(Optimizer):
         lr: float = 2.5e-4,
         alpha: float = 0.95,
         momentum: float = 0.0,
-        eps: float = 0.01,
+        eps: float = 1e-4,
     ) -> None:
         if lr <= 0 or not 0 <= alpha < 1 or momentum < 0 or eps <= 0:
             raise ValueError(

@@ -1,0 +1,222 @@
+"""`mrbench bench`: what the paper experiment costs on this machine, measured on the real code.
+
+Every number comes from the modules a trial uses (the Q-network, the learner's update, the
+evaluator, the world's camera), timed in this process with one torch thread, as each trial
+runs under the joblib launcher. The projection multiplies the measured rates by the
+experiment's real step, update and evaluation counts.
+"""
+
+from __future__ import annotations
+
+import os
+import resource
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+import torch
+from torch.utils.flop_counter import FlopCounterMode
+
+from mrbench.config import compose
+from mrbench.env import MultiRobotEnv
+from mrbench.evaluate import Evaluator
+from mrbench.learn.curriculum import stages
+from mrbench.learn.dqn import DQNAgent, Mode
+from mrbench.trial import evaluation_steps
+
+
+def _time(fn: Callable[[], Any], repeat: int, warmup: int = 3) -> float:
+    """Seconds per call, the best of three rounds of `repeat` calls."""
+    for _ in range(warmup):
+        fn()
+    best = float("inf")
+    for _ in range(3):
+        start = time.perf_counter()
+        for _ in range(repeat):
+            fn()
+        best = min(best, (time.perf_counter() - start) / repeat)
+    return best
+
+
+def matmul_peak(dtype: torch.dtype, n: int = 1024) -> float:
+    """GFLOP/s of one n×n matmul on one thread."""
+    a, b = torch.randn(n, n, dtype=dtype), torch.randn(n, n, dtype=dtype)
+    return 2 * n**3 / _time(lambda: a @ b, 5) / 1e9
+
+
+def _agent(cfg: Any, seed: int = 0) -> DQNAgent:
+    agent = DQNAgent(
+        cfg.agent, cfg.reward.profit_sharing, (2, 27, 48), 5, np.random.default_rng(seed)
+    )
+    rng = np.random.default_rng(seed)
+    for t in range(int(cfg.agent.batch_size) * 4):
+        frame = rng.integers(0, 256, (27, 48), dtype=np.uint8)
+        agent.replay.add(frame, int(rng.integers(5)), 10.0, bool(t % 50 == 49), t == 0)
+    return agent
+
+
+def update_flops(cfg: Any) -> float:
+    agent = _agent(cfg)
+    with FlopCounterMode(display=False) as counter:
+        agent.update()
+    return counter.get_total_flops()
+
+
+def bench(steps: int = 150) -> dict[str, Any]:
+    """Every measurement; `steps` sets the length of the short trials."""
+    torch.set_num_threads(1)
+    cores = os.cpu_count() or 1
+    results: dict[str, Any] = {"cores": cores, "torch_threads": 1}
+    peak32, peak16 = matmul_peak(torch.float32), matmul_peak(torch.bfloat16)
+    results["matmul_peak_gflops_per_core"] = {"fp32": peak32, "bf16": peak16}
+
+    # the DQN update, each precision
+    cfg = compose(["agent.replay_capacity=1000"])
+    flops = update_flops(cfg)
+    results["update_gflop"] = flops / 1e9
+    updates = {}
+    for precision in ("fp32", "bf16"):
+        agent = _agent(compose(["agent.replay_capacity=1000", f"agent.precision={precision}"]))
+        seconds = _time(agent.update, 20)
+        peak = peak32 if precision == "fp32" else peak16
+        updates[precision] = {
+            "ms": 1e3 * seconds,
+            "gflops": flops / seconds / 1e9,
+            "of_peak": flops / seconds / 1e9 / peak,
+        }
+    for row in updates.values():
+        row["speedup_vs_fp32"] = updates["fp32"]["ms"] / row["ms"]
+    results["update"] = updates
+
+    # acting and evaluation
+    agent = _agent(cfg)
+    batch = np.zeros((10, 2, 27, 48), np.uint8)
+    results["greedy_forward_ms"] = {
+        "batch_1": 1e3 * _time(lambda: agent.greedy(batch[:1]), 50),
+        "batch_10": 1e3 * _time(lambda: agent.greedy(batch), 50),
+    }
+    full = compose()
+    agents = list(full.robots.agents)
+    learners = {a: _agent(full, i) for i, a in enumerate(agents)}
+    evaluator = Evaluator(full, agents, int(full.train.eval_runs))
+    start = time.perf_counter()
+    rows, _ = evaluator.run(0, learners)
+    eval_s = time.perf_counter() - start
+    eval_steps = sum(r["steps"] for r in rows)
+    evaluator.close()
+    results["evaluation"] = {
+        "seconds": eval_s,
+        "test_run_steps": eval_steps,
+        "ms_per_test_step": 1e3 * eval_s / max(eval_steps, 1),
+    }
+
+    # the renderer
+    env = MultiRobotEnv(full, mode="train")
+    env.reset(seed=0)
+    per_call = _time(env.world.images, 30)
+    rng = np.random.default_rng(0)
+    step = _time(lambda: env.step({a: int(rng.integers(5)) for a in agents}), 100)
+    results["camera"] = {
+        "pybullet": {"images_per_s": len(agents) / per_call, "ms_per_env_step": 1e3 * step}
+    }
+    env.close()
+
+    # short real trials: env steps per second with and without the updates
+    trial_rates = {}
+    for present in (["slow"], agents):
+        for learn in (False, True):
+            trial_rates[f"{len(present)}_robots{'_updates' if learn else ''}"] = _steps_per_s(
+                full, present, learn, steps
+            )
+    results["trial_steps_per_s"] = trial_rates
+    results["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    results.update(project(results, cores))
+    return results
+
+
+def _steps_per_s(cfg: Any, present: list[str], learn: bool, steps: int) -> float:
+    env = MultiRobotEnv(cfg, mode="train", agents=present)
+    obs, _ = env.reset(seed=0)
+    learners = {a: _agent(cfg, i) for i, a in enumerate(present)}
+    for learner in learners.values():
+        learner.learn_steps = int(cfg.agent.warmup)  # past the warm-up: ε-greedy and updates
+    start = time.perf_counter()
+    for _ in range(steps):
+        actions = {a: learners[a].act(obs[a], Mode.LEARNING) for a in present}
+        nxt, rewards, _, _, infos = env.step(actions)
+        if learn:
+            for a in present:
+                hit = infos[a]["collision"] is not None
+                learners[a].observe(obs[a][0], actions[a], rewards[a], hit, hit)
+        obs = nxt
+    env.close()
+    return steps / (time.perf_counter() - start)
+
+
+def project(results: dict[str, Any], cores: int) -> dict[str, Any]:
+    """The paper experiment's wall time from the measured rates and its real counts."""
+    cfg = compose(["+experiment=curriculum"])
+    rates = results["trial_steps_per_s"]
+    test_step_s = results["evaluation"]["ms_per_test_step"] / 1e3
+    runs = int(cfg.train.eval_runs)
+    per_trial = {}
+    for curriculum in ("none", "slow_first"):
+        c = compose(["+experiment=curriculum", f"curriculum={curriculum}"])
+        seconds = 0.0
+        for stage in stages(c.curriculum, list(c.robots.agents), int(c.train.steps)):
+            n = len(stage.present)  # 1 (the slow robot alone) or all of them
+            step_s = 1 / rates[f"{n}_robots"]
+            update_s = (1 / rates[f"{n}_robots_updates"] - step_s) / n  # one robot's update
+            seconds += stage.steps * (step_s + update_s * len(stage.learning))
+        # evaluations: assume learned policies survive the whole test run (the costly case)
+        n_evals = len(evaluation_steps(c))
+        seconds += n_evals * runs * int(c.test.max_steps) * test_step_s
+        per_trial[curriculum] = seconds
+    seeds = 10
+    total = seeds * sum(per_trial.values()) / cores  # joblib: one trial per core
+    return {
+        "projected_trial_s": per_trial,
+        "projected_full_experiment_s": total,
+        "assumptions": (
+            f"{seeds} seeds × 2 conditions on {cores} processes of one thread (joblib), perfectly "
+            "packed; every test run lasts the full 500 steps; update cost = measured difference "
+            "between short trials with and without updates; measured on this machine now"
+        ),
+    }
+
+
+def table(results: dict[str, Any]) -> str:
+    """The terminal view of `bench`'s results."""
+    u = results["update"]
+    lines = [
+        f"matmul peak per core: fp32 {results['matmul_peak_gflops_per_core']['fp32']:.0f} GFLOP/s, "
+        f"bf16 {results['matmul_peak_gflops_per_core']['bf16']:.0f} GFLOP/s",
+        f"DQN update ({results['update_gflop']:.2f} GFLOP):",
+    ]
+    for name, row in u.items():
+        lines.append(
+            f"  {name:5s} {row['ms']:7.2f} ms  {row['gflops']:6.1f} GFLOP/s  "
+            f"{100 * row['of_peak']:5.1f} % of peak  ×{row['speedup_vs_fp32']:.2f} vs fp32"
+        )
+    g = results["greedy_forward_ms"]
+    lines.append(f"greedy forward: batch 1 {g['batch_1']:.2f} ms, batch 10 {g['batch_10']:.2f} ms")
+    e = results["evaluation"]
+    lines.append(
+        f"one evaluation (10 test runs, {e['test_run_steps']} steps): {e['seconds']:.1f} s"
+    )
+    c = results["camera"]["pybullet"]
+    lines.append(
+        f"camera pybullet: {c['images_per_s']:.0f} images/s; env step {c['ms_per_env_step']:.2f} ms"
+    )
+    for name, rate in results["trial_steps_per_s"].items():
+        lines.append(f"trial steps/s {name:18s} {rate:7.1f}")
+    lines.append(f"peak RSS: {results['peak_rss_mb']:.0f} MB")
+    for name, s in results["projected_trial_s"].items():
+        lines.append(f"projected trial ({name}): {s / 60:.0f} min")
+    lines.append(
+        f"projected_full_experiment_s: {results['projected_full_experiment_s']:.0f} "
+        f"({results['projected_full_experiment_s'] / 3600:.1f} h)"
+    )
+    lines.append(f"assumptions: {results['assumptions']}")
+    return "\n".join(lines)

@@ -1,0 +1,58 @@
+"""`mrbench bench` reports every measurement the speed work needs (numbers not asserted)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mrbench.config import ConfigError, compose
+from mrbench.learn.dqn import DQNAgent
+
+KEYS = {
+    "matmul_peak_gflops_per_core",
+    "update_gflop",
+    "update",
+    "greedy_forward_ms",
+    "evaluation",
+    "camera",
+    "trial_steps_per_s",
+    "peak_rss_mb",
+    "projected_full_experiment_s",
+    "assumptions",
+}
+
+
+def test_bench_writes_every_key(tmp_path: Path) -> None:
+    out = tmp_path / "bench.json"
+    proc = subprocess.run(
+        [sys.executable, "-m", "mrbench.cli", "bench", "--steps", "5", "--json", str(out)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    results = json.loads(out.read_text())
+    assert set(results) >= KEYS
+    assert set(results["update"]) == {"fp32", "bf16"}
+    assert results["update_gflop"] == pytest.approx(1.312, abs=0.01)  # batch 32: fwd + bwd + target
+    assert "projected_full_experiment_s" in proc.stdout
+
+
+def test_bf16_updates_keep_fp32_weights() -> None:
+    cfg = compose(["agent.precision=bf16", "agent.replay_capacity=100", "agent.batch_size=4"])
+    agent = DQNAgent(cfg.agent, cfg.reward.profit_sharing, (2, 27, 48), 5, np.random.default_rng(0))
+    rng = np.random.default_rng(1)
+    for t in range(8):
+        agent.replay.add(rng.integers(0, 256, (27, 48), dtype=np.uint8), 0, 10.0, False, t == 0)
+    assert np.isfinite(agent.update())
+    assert all(p.dtype.is_floating_point and p.dtype.itemsize == 4 for p in agent.q.parameters())
+
+
+def test_an_unknown_precision_is_refused() -> None:
+    with pytest.raises(ConfigError, match=r"agent\.precision"):
+        compose(["agent.precision=fp16"])
