@@ -9,6 +9,7 @@ line and exit code 2 before anything is written under runs/.
 from __future__ import annotations
 
 import os
+import sys
 import time
 import traceback
 import uuid
@@ -17,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 import hydra
+import pandas as pd
 from hydra.core.hydra_config import HydraConfig
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.types import RunMode
@@ -26,7 +28,7 @@ from mrbench import trial as trial_lib
 from mrbench.config import CONF_DIR, ConfigError, compose, validate
 from mrbench.progress import Progress, append_result
 from mrbench.record import Recorder
-from mrbench.runs import Busy, CheckpointError, ConfigMismatch, TrialFolder, trial_dir
+from mrbench.runs import Busy, CheckpointError, ConfigMismatch, TrialFolder, now, trial_dir
 
 # Hydra flags that take a value (the value is not an override).
 _VALUE_FLAGS = {"-c", "--cfg", "-p", "--package", "-cn", "--config-name", "-cp", "--config-path"}
@@ -188,17 +190,17 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
             except Exception as err:
                 error = f"{type(err).__name__}: {err}".splitlines()[0]
                 folder.write_meta(
-                    status="failed", ended=_now(), error=error, traceback=traceback.format_exc()
+                    status="failed", ended=now(), error=error, traceback=traceback.format_exc()
                 )
                 return result | {"error": error, "wall_s": time.monotonic() - started}
             except KeyboardInterrupt:
-                folder.write_meta(status="interrupted", ended=_now())
+                folder.write_meta(status="interrupted", ended=now())
                 raise
             folder.write_tables(outcome.train.to_dict("records"), outcome.evals.to_dict("records"))
             folder.finish(outcome.learners)
             if recorder is not None:
                 recorder.finish()
-            folder.write_meta(status="complete", ended=_now(), steps_done=total)
+            folder.write_meta(status="complete", ended=now(), steps_done=total)
             return _summary(
                 folder, result | {"status": "complete", "wall_s": time.monotonic() - started}
             )
@@ -207,14 +209,12 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
     except (ConfigMismatch, ConfigError) as err:
         return result | {"status": "refused", "error": str(err)}
     except CheckpointError as err:
-        folder.write_meta(status="failed", ended=_now(), error=str(err))
+        folder.write_meta(status="failed", ended=now(), error=str(err))
         return result | {"error": f"{err} (add run.fresh=true to start over)"}
 
 
 def _summary(folder: TrialFolder, result: dict[str, Any]) -> dict[str, Any]:
     """Add the final mean test-run steps and the last window's collisions from the CSVs."""
-    import pandas as pd
-
     try:
         evals = pd.read_csv(folder.path / "eval.csv")
         train = pd.read_csv(folder.path / "train.csv")
@@ -230,15 +230,7 @@ def _summary(folder: TrialFolder, result: dict[str, Any]) -> dict[str, Any]:
 
 
 def _warn(message: str) -> None:
-    import sys
-
     print(f"mrbench: warning: {message}", file=sys.stderr)
-
-
-def _now() -> str:
-    from mrbench.runs import now
-
-    return now()
 
 
 @hydra.main(config_path=str(CONF_DIR), config_name="config", version_base=None)

@@ -115,7 +115,7 @@ def view(
 
     import yaml
 
-    from mrbench.record import RECORDING, _rerun, disable_analytics, save_blueprint
+    from mrbench.record import RECORDING, disable_analytics, rerun_command, save_blueprint
 
     recording = run_dir / RECORDING
     if not recording.is_file():
@@ -127,12 +127,20 @@ def view(
             if save.suffix != ".rrd":
                 raise fail(f"--save {save}: must end in .rrd")
             save.parent.mkdir(parents=True, exist_ok=True)
-            command = [_rerun(), "rrd", "merge", str(recording), str(layout), "-o", str(save)]
+            command = [
+                rerun_command(),
+                "rrd",
+                "merge",
+                str(recording),
+                str(layout),
+                "-o",
+                str(save),
+            ]
             subprocess.run(command, check=True, capture_output=True)
             typer.echo(str(save))
             return
         disable_analytics()
-        command = [_rerun(), *(["--web-viewer"] if web else []), str(recording), str(layout)]
+        command = [rerun_command(), *(["--web-viewer"] if web else []), str(recording), str(layout)]
         code = subprocess.run(command, check=False).returncode
     if code:
         raise typer.Exit(code)

@@ -14,7 +14,6 @@ import time
 from pathlib import Path
 from typing import Any, Final
 
-from hydra.core.utils import JobReturn
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig
 
@@ -98,9 +97,6 @@ class SweepSummary(Callback):
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
         self._report(Path(config.hydra.sweep.dir))
-
-    def on_job_end(self, config: DictConfig, job_return: JobReturn, **kwargs: Any) -> None:
-        pass
 
     @staticmethod
     def _report(folder: Path) -> None:

@@ -86,7 +86,7 @@ class Recorder:
         parts = sorted(self.parts.glob("part-*.rrd"))
         tmp = self.out.with_suffix(".rrd.tmp")
         subprocess.run(
-            [_rerun(), "rrd", "merge", *map(str, parts), "-o", str(tmp)],
+            [rerun_command(), "rrd", "merge", *map(str, parts), "-o", str(tmp)],
             check=True,
             capture_output=True,
         )
@@ -208,7 +208,7 @@ class Recorder:
                 self.stream.log(f"{prefix}/events", rr.TextLog(f"{agent}: {kind}", level="WARN"))
 
 
-def _rerun() -> str:
+def rerun_command() -> str:
     """The `rerun` command of this environment (rerun-sdk ships it)."""
     local = Path(sys.executable).with_name("rerun")
     return str(local) if local.exists() else "rerun"
@@ -247,4 +247,4 @@ def save_blueprint(path: Path, agents: list[str]) -> Path:
 
 def disable_analytics() -> None:
     """rerun's viewer sends usage analytics unless told not to; mrbench tells it."""
-    subprocess.run([_rerun(), "analytics", "disable"], capture_output=True, check=False)
+    subprocess.run([rerun_command(), "analytics", "disable"], capture_output=True, check=False)

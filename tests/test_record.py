@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 from rerun.chunk import RrdReader
 
-from mrbench.record import _rerun
+from mrbench.record import rerun_command
 from tests.test_app import TINY, mrbench
 
 
@@ -34,7 +34,7 @@ def trial(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def test_the_recording_verifies_and_holds_the_tree(trial: Path) -> None:
     recording = trial / "recording.rrd"
     verify = subprocess.run(
-        [_rerun(), "rrd", "verify", str(recording)], capture_output=True, check=False
+        [rerun_command(), "rrd", "verify", str(recording)], capture_output=True, check=False
     )
     assert verify.returncode == 0, verify.stderr
     rows = rows_per_entity(recording)
@@ -63,7 +63,9 @@ def test_view_save_writes_one_file_with_the_blueprint(trial: Path, tmp_path: Pat
     assert proc.returncode == 0, proc.stderr
     reader = RrdReader(out)
     assert len(reader.recordings()) == 1 and len(reader.blueprints()) == 1
-    verify = subprocess.run([_rerun(), "rrd", "verify", str(out)], capture_output=True, check=False)
+    verify = subprocess.run(
+        [rerun_command(), "rrd", "verify", str(out)], capture_output=True, check=False
+    )
     assert verify.returncode == 0
 
 
