@@ -16,7 +16,8 @@ optimizer:                # RMSpropGraves (Graves 2013, as in Chainer); SPEC §2
   # Inside the square root. SPEC §2 had 0.01; measured here on the slow robot alone, 10,000
   # steps, mean test-run steps over the evaluations from step 5,000 on (evaluations with a
   # mean >= 400 of 11): eps 0.01: seed 0 159 (1), seed 1 75 (0), seed 2 124 (0);
-  # eps 1e-4 (Graves 2013's value, Chainer's default): seed 1 318 (4), seed 2 357 (7).
+  # eps 1e-4 (Graves 2013's value, Chainer's default): seed 0 307 (5), seed 1 318 (4),
+  # seed 2 357 (7). Curves: reports/dev/slow_alone.png.
   # 0.01 swamps this network's small squared gradients and slows learning, so 1e-4.
   eps: 1.0e-4
 network:                  # §4.1; hidden layer and ReLU: SPEC §2
