@@ -46,12 +46,18 @@ def matmul_peak(dtype: torch.dtype, n: int = 1024) -> float:
 
 
 def _agent(cfg: Any, seed: int = 0) -> DQNAgent:
+    frame_shape = (int(cfg.camera.height), int(cfg.camera.width))
+    n_actions = len(cfg.robots.actions)
     agent = DQNAgent(
-        cfg.agent, cfg.reward.profit_sharing, (2, 27, 48), 5, np.random.default_rng(seed)
+        cfg.agent,
+        cfg.reward.profit_sharing,
+        (2, *frame_shape),
+        n_actions,
+        np.random.default_rng(seed),
     )
     rng = np.random.default_rng(seed)
     for t in range(int(cfg.agent.batch_size) * 4):
-        frame = rng.integers(0, 256, (27, 48), dtype=np.uint8)
+        frame = rng.integers(0, 256, frame_shape, dtype=np.uint8)
         agent.replay.add(frame, int(rng.integers(5)), 10.0, bool(t % 50 == 49), t == 0)
     return agent
 
@@ -91,7 +97,7 @@ def bench(steps: int = 150) -> dict[str, Any]:
 
     # acting and evaluation
     agent = _agent(cfg)
-    batch = np.zeros((10, 2, 27, 48), np.uint8)
+    batch = np.zeros((10, 2, int(cfg.camera.height), int(cfg.camera.width)), np.uint8)
     results["greedy_forward_ms"] = {
         "batch_1": 1e3 * _time(lambda: agent.greedy(batch[:1]), 50),
         "batch_10": 1e3 * _time(lambda: agent.greedy(batch), 50),

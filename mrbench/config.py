@@ -14,7 +14,7 @@ from typing import Any, Final
 from hydra import compose as hydra_compose
 from hydra import initialize_config_dir
 from hydra.errors import HydraException
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import MISSING, DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from mrbench.sim.arena import START_POINTS
@@ -26,43 +26,43 @@ class ConfigError(ValueError):
     """A config value that cannot be used; the message is one line naming the key."""
 
 
-# --- schemas: types and the set of allowed keys ---------------------------------------
+# --- schemas: types and the set of allowed keys (the values live in conf/ only) --------
 
 
 @dataclass
 class ArenaCfg:
-    kind: str = "ring"
-    outer_length: float = 3.0
-    outer_width: float = 2.0
-    island_length: float = 1.4
-    island_width: float = 0.4
-    wall_height: float = 0.40
-    wall_thickness: float = 0.05
-    origin: float = 0.0
+    kind: str = MISSING
+    outer_length: float = MISSING
+    outer_width: float = MISSING
+    island_length: float = MISSING
+    island_width: float = MISSING
+    wall_height: float = MISSING
+    wall_thickness: float = MISSING
+    origin: float = MISSING
 
 
 @dataclass
 class NoiseCfg:
-    translation: float = 0.0
-    rotation_deg: float = 0.0
+    translation: float = MISSING
+    rotation_deg: float = MISSING
 
 
 @dataclass
 class SensorsCfg:
-    count: int = 8
-    range: float = 1.0
+    count: int = MISSING
+    range: float = MISSING
 
 
 @dataclass
 class RestartCfg:
-    backup: float = 0.10
-    rotate_deg: float = 30.0
+    backup: float = MISSING
+    rotate_deg: float = MISSING
 
 
 @dataclass
 class RobotsCfg:
-    diameter: float = 0.22
-    height: float = 0.34
+    diameter: float = MISSING
+    height: float = MISSING
     agents: dict[str, float] = field(default_factory=dict)
     actions: list[list[float]] = field(default_factory=list)
     noise: NoiseCfg = field(default_factory=NoiseCfg)
@@ -72,71 +72,71 @@ class RobotsCfg:
 
 @dataclass
 class ProfitSharingCfg:
-    k: int = 5
-    beta: float = 0.7
+    k: int = MISSING
+    beta: float = MISSING
 
 
 @dataclass
 class RewardCfg:
-    far_distance: float = 0.15
+    far_distance: float = MISSING
     far_by_action: list[float] = field(default_factory=list)
-    collision: float = -20.0
-    otherwise: float = 0.0
+    collision: float = MISSING
+    otherwise: float = MISSING
     profit_sharing: ProfitSharingCfg = field(default_factory=ProfitSharingCfg)
 
 
 @dataclass
 class CameraPixelsCfg:
-    road: int = 255
-    robot: int = 127
-    other: int = 0
+    road: int = MISSING
+    robot: int = MISSING
+    other: int = MISSING
 
 
 @dataclass
 class CameraCfg:
-    backend: str = "pybullet"
-    width: int = 48
-    height: int = 27
-    hfov_deg: float = 120.0
-    mount_height: float = 0.30
-    mount_gap: float = 0.005
-    pitch_deg: float = 15.0
-    near: float = 0.01
-    far: float = 6.0
+    backend: str = MISSING
+    width: int = MISSING
+    height: int = MISSING
+    hfov_deg: float = MISSING
+    mount_height: float = MISSING
+    mount_gap: float = MISSING
+    pitch_deg: float = MISSING
+    near: float = MISSING
+    far: float = MISSING
     pixels: CameraPixelsCfg = field(default_factory=CameraPixelsCfg)
 
 
 @dataclass
 class EpsilonCfg:
-    start: float = 0.1
-    end: float = 0.0
-    steps: int = 12500
+    start: float = MISSING
+    end: float = MISSING
+    steps: int = MISSING
 
 
 @dataclass
 class OptimizerCfg:
-    lr: float = 2.5e-4
-    alpha: float = 0.95
-    momentum: float = 0.0
-    eps: float = 1e-4
+    lr: float = MISSING
+    alpha: float = MISSING
+    momentum: float = MISSING
+    eps: float = MISSING
 
 
 @dataclass
 class NetworkCfg:
-    filters: int = 32
-    kernel: int = 8
-    pool: int = 2
-    hidden: int = 256
+    filters: int = MISSING
+    kernel: int = MISSING
+    pool: int = MISSING
+    hidden: int = MISSING
 
 
 @dataclass
 class AgentCfg:
-    gamma: float = 0.95
-    target_update: int = 100
-    batch_size: int = 32
-    replay_capacity: int = 100_000
-    warmup: int = 500
-    precision: str = "fp32"
+    gamma: float = MISSING
+    target_update: int = MISSING
+    batch_size: int = MISSING
+    replay_capacity: int = MISSING
+    warmup: int = MISSING
+    precision: str = MISSING
     epsilon: EpsilonCfg = field(default_factory=EpsilonCfg)
     optimizer: OptimizerCfg = field(default_factory=OptimizerCfg)
     network: NetworkCfg = field(default_factory=NetworkCfg)
@@ -144,7 +144,7 @@ class AgentCfg:
 
 @dataclass
 class StageCfg:
-    name: str = "stage"
+    name: str = MISSING
     steps: int | None = None
     present: list[str] | None = None
     learning: list[str] | None = None
@@ -152,34 +152,34 @@ class StageCfg:
 
 @dataclass
 class CurriculumCfg:
-    name: str = "none"
-    scale: float = 1.0  # multiplies every fixed stage length (toy-sized experiments)
+    name: str = MISSING
+    scale: float = MISSING
     stages: list[StageCfg] = field(default_factory=list)
 
 
 @dataclass
 class TrainCfg:
-    steps: int = 30_000
-    window: int = 500
-    eval_every: int = 500
-    eval_runs: int = 10
+    steps: int = MISSING
+    window: int = MISSING
+    eval_every: int = MISSING
+    eval_runs: int = MISSING
 
 
 @dataclass
 class TestCfg:
-    max_steps: int = 500
-    jitter_xy: float = 0.02
-    jitter_yaw_deg: float = 3.0
+    max_steps: int = MISSING
+    jitter_xy: float = MISSING
+    jitter_yaw_deg: float = MISSING
 
 
 @dataclass
 class RunCfg:
-    experiment: str = "default"
-    dir: str = "runs"
-    checkpoint_every: int = 2500
-    fresh: bool = False
-    progress_every: float = 10.0
-    record_every: int = 10
+    experiment: str = MISSING
+    dir: str = MISSING
+    checkpoint_every: int = MISSING
+    fresh: bool = MISSING
+    progress_every: float = MISSING
+    record_every: int = MISSING
 
 
 SCHEMAS: Final[dict[str, type]] = {
