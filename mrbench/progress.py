@@ -29,11 +29,16 @@ class Progress:
         self.enabled = every > 0 and sys.stderr.isatty()
         self.start, self.start_steps = time.monotonic(), done
         self.last = self.start
+        self.timing = False  # the clock starts at the first step, after the world is built
 
     def update(self, steps: int) -> None:
         if not self.enabled:
             return
         now = time.monotonic()
+        if not self.timing:
+            self.start = self.last = now
+            self.start_steps, self.timing = steps, True
+            return
         if now - self.last < self.every and steps < self.total:
             return
         self.last = now
