@@ -180,9 +180,8 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
             )
             recorder = None
             if cfg.run.record_every:
-                recorder = Recorder(
-                    folder.path, cfg, str(uuid.uuid5(uuid.NAMESPACE_URL, str(folder.path)))
-                )
+                trial_id = str(uuid.uuid5(uuid.NAMESPACE_URL, f"mrbench/{name}"))  # same on resume
+                recorder = Recorder(folder.path, cfg, trial_id)
                 recorder.start((state or {}).get("env_step", 0))
             hook = StoreHook(folder, cfg, progress, recorder)
             try:
