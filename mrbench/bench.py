@@ -160,34 +160,37 @@ def _steps_per_s(cfg: Any, present: list[str], learn: bool, steps: int) -> float
     return steps / (time.perf_counter() - start)
 
 
+def trial_seconds(c: Any, rates: dict[str, float], test_step_s: float) -> float:
+    """One trial of config `c` at the measured rates."""
+    seconds = 0.0
+    for stage in stages(c.curriculum, list(c.robots.agents), int(c.train.steps)):
+        n = len(stage.present)  # 1 (the slow robot alone) or all of them
+        step_s = 1 / rates[f"{n}_robots"]
+        update_s = (1 / rates[f"{n}_robots_updates"] - step_s) / n  # one robot's update
+        seconds += stage.steps * (step_s + update_s * len(stage.learning))
+    # evaluations: assume learned policies survive the whole test run (the costly case)
+    runs, steps = int(c.train.eval_runs), int(c.test.max_steps)
+    return seconds + len(evaluation_steps(c)) * runs * steps * test_step_s
+
+
 def project(results: dict[str, Any], cores: int) -> dict[str, Any]:
-    """The paper experiment's wall time from the measured rates and its real counts."""
-    cfg = compose(["+experiment=curriculum"])
+    """The paper experiment's wall time from the measured rates and its real job list."""
+    from mrbench.app import expand  # the jobs `mrbench run +experiment=curriculum` launches
+
     rates = results["trial_steps_per_s"]
     test_step_s = results["evaluation"]["ms_per_test_step"] / 1e3
-    runs = int(cfg.train.eval_runs)
-    per_trial = {}
-    for curriculum in ("none", "slow_first"):
-        c = compose(["+experiment=curriculum", f"curriculum={curriculum}"])
-        seconds = 0.0
-        for stage in stages(c.curriculum, list(c.robots.agents), int(c.train.steps)):
-            n = len(stage.present)  # 1 (the slow robot alone) or all of them
-            step_s = 1 / rates[f"{n}_robots"]
-            update_s = (1 / rates[f"{n}_robots_updates"] - step_s) / n  # one robot's update
-            seconds += stage.steps * (step_s + update_s * len(stage.learning))
-        # evaluations: assume learned policies survive the whole test run (the costly case)
-        n_evals = len(evaluation_steps(c))
-        seconds += n_evals * runs * int(c.test.max_steps) * test_step_s
-        per_trial[curriculum] = seconds
-    seeds = 10
-    total = seeds * sum(per_trial.values()) / cores  # joblib: one trial per core
+    jobs = [compose(job) for job in expand(["+experiment=curriculum"], multirun=False)]
+    per_job = [(str(c.curriculum.name), trial_seconds(c, rates, test_step_s)) for c in jobs]
+    per_trial = dict(per_job)
+    total = sum(s for _, s in per_job) / cores  # joblib: one trial per core
     return {
         "projected_trial_s": per_trial,
         "projected_full_experiment_s": total,
         "assumptions": (
-            f"{seeds} seeds × 2 conditions on {cores} processes of one thread (joblib), perfectly "
-            "packed; every test run lasts the full 500 steps; update cost = measured difference "
-            "between short trials with and without updates; measured on this machine now"
+            f"{len(jobs)} trials on {cores} processes of one thread (joblib), perfectly packed; "
+            f"every test run lasts the full {int(jobs[0].test.max_steps)} steps; update cost = "
+            "measured difference between short trials with and without updates; measured on "
+            "this machine now"
         ),
     }
 

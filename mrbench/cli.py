@@ -57,6 +57,7 @@ def list_runs(
     runs_dir: Annotated[Path, typer.Argument(help="the run store to list")] = Path("runs"),
 ) -> None:
     """List every trial under RUNS_DIR: status, steps, last evaluation, age."""
+    from mrbench.progress import format_table
     from mrbench.runs import list_trials
 
     if not runs_dir.is_dir():
@@ -66,10 +67,7 @@ def list_runs(
         typer.echo(f"no trials under {runs_dir}")
         return
     header = ("trial", "status", "steps", "last eval (mean test steps)", "age")
-    table = [header, *rows]
-    widths = [max(len(r[i]) for r in table) for i in range(len(header))]
-    for r in table:
-        typer.echo("  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip())
+    typer.echo(format_table(header, rows))
 
 
 @app.command()

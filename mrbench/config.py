@@ -14,7 +14,7 @@ from typing import Any, Final
 from hydra import compose as hydra_compose
 from hydra import initialize_config_dir
 from hydra.errors import HydraException
-from omegaconf import MISSING, DictConfig, OmegaConf
+from omegaconf import MISSING, DictConfig, OmegaConf, open_dict
 from omegaconf.errors import OmegaConfBaseException
 
 from mrbench.sim.arena import START_POINTS
@@ -261,7 +261,7 @@ def validate(cfg: DictConfig) -> DictConfig:
         except OmegaConfBaseException as err:
             key = f"{name}.{err.full_key}" if getattr(err, "full_key", None) else name
             raise ConfigError(f"{key}: {_first_line(err)}") from None
-        with _open(cfg):
+        with open_dict(cfg):
             cfg[name] = typed
     seed = cfg.get("seed", 0)
     _require(isinstance(seed, int) and not isinstance(seed, bool), "seed", seed, "an integer")
@@ -281,19 +281,6 @@ def validate(cfg: DictConfig) -> DictConfig:
 
     stages(cfg.curriculum, list(cfg.robots.agents), int(cfg.train.steps))
     return cfg
-
-
-class _open:
-    """Temporarily lift struct mode so a section can be replaced by its typed version."""
-
-    def __init__(self, cfg: DictConfig) -> None:
-        self.cfg = cfg
-
-    def __enter__(self) -> None:
-        OmegaConf.set_struct(self.cfg, False)
-
-    def __exit__(self, *exc: object) -> None:
-        OmegaConf.set_struct(self.cfg, True)
 
 
 def _require(ok: bool, key: str, value: Any, allowed: str) -> None:

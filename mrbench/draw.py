@@ -23,9 +23,7 @@ ROBOT_COLOURS = ("tab:orange", "tab:blue", "tab:green", "tab:red", "tab:purple")
 
 
 def _box_patch(b: Box, **style: Any) -> Polygon:
-    c, s = math.cos(b.yaw), math.sin(b.yaw)
-    corners = [(-b.hx, -b.hy), (b.hx, -b.hy), (b.hx, b.hy), (-b.hx, b.hy)]
-    return Polygon([(b.x + c * u - s * v, b.y + s * u + c * v) for u, v in corners], **style)
+    return Polygon(b.corners(), **style)
 
 
 def draw_corridor(ax: plt.Axes, arena: Arena) -> None:

@@ -84,14 +84,20 @@ def table(results: list[dict[str, Any]]) -> str:
         )
         for r in sorted(results, key=lambda r: r["trial"])
     ]
+    errors = [f"  {r['trial']}: {r['error']}" for r in results if r.get("error")]
+    return "\n".join([format_table(header, rows, rule=True), *errors])
+
+
+def format_table(header: tuple[str, ...], rows: list[tuple], rule: bool = False) -> str:
+    """Left-aligned columns two spaces apart; `rule` draws a line under the header."""
     widths = [max(len(str(x)) for x in col) for col in zip(header, *rows, strict=True)]
     lines = [
-        "  ".join(str(x).ljust(w) for x, w in zip(line, widths, strict=True))
+        "  ".join(str(x).ljust(w) for x, w in zip(line, widths, strict=True)).rstrip()
         for line in [header, *rows]
     ]
-    lines.insert(1, "  ".join("-" * w for w in widths))
-    errors = [f"  {r['trial']}: {r['error']}" for r in results if r.get("error")]
-    return "\n".join(lines + errors)
+    if rule:
+        lines.insert(1, "  ".join("-" * w for w in widths))
+    return "\n".join(lines)
 
 
 class SweepSummary(Callback):

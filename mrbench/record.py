@@ -40,9 +40,8 @@ def _colour(i: int) -> tuple[int, int, int]:
 
 
 def _box_strip(b: Box) -> np.ndarray:
-    c, s = math.cos(b.yaw), math.sin(b.yaw)
-    corners = [(-b.hx, -b.hy), (b.hx, -b.hy), (b.hx, b.hy), (-b.hx, b.hy), (-b.hx, -b.hy)]
-    return np.array([(b.x + c * u - s * v, b.y + s * u + c * v) for u, v in corners])
+    corners = b.corners()
+    return np.concatenate([corners, corners[:1]])  # closed
 
 
 class Recorder:

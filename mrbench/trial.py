@@ -59,6 +59,7 @@ class Trial:
     plan: list[Stage]
     learners: dict[str, DQNAgent]
     env_rng: np.random.Generator
+    traced: frozenset[int] = frozenset()  # evaluations kept step by step
     stage_index: int = 0
     stage_step: int = 0  # steps done in the current stage
     env_step: int = 0
@@ -123,7 +124,7 @@ def setup(cfg: DictConfig) -> Trial:
         for a, s in zip(agents, agent_seeds, strict=True)
     }
     plan = stages(cfg.curriculum, agents, int(cfg.train.steps))
-    return Trial(cfg, plan, learners, np.random.default_rng(env_seed))
+    return Trial(cfg, plan, learners, np.random.default_rng(env_seed), traced_evaluations(cfg))
 
 
 def run(
@@ -251,7 +252,7 @@ def _close_window(trial: Trial, window: Window, hook: Hook) -> None:
 
 def _evaluate(trial: Trial, evaluator: Evaluator, hook: Hook) -> None:
     k = trial.evaluations
-    runs, trace = evaluator.run(k, trial.learners, trace=k in traced_evaluations(trial.cfg))
+    runs, trace = evaluator.run(k, trial.learners, trace=k in trial.traced)
     rows = [{"eval": k, **_context(trial), **r} for r in runs]
     trial.evaluations += 1
     trial.eval_rows.extend(rows)
@@ -264,7 +265,7 @@ def evaluation_steps(cfg: DictConfig) -> list[int]:
     return [s for s in range(every, total_steps(cfg) + 1, every) if s >= warmup]
 
 
-def traced_evaluations(cfg: DictConfig) -> set[int]:
+def traced_evaluations(cfg: DictConfig) -> frozenset[int]:
     """The evaluations kept step by step: the first, the middle and the last."""
     n = len(evaluation_steps(cfg))
-    return {0, n // 2, n - 1} if n else set()
+    return frozenset({0, n // 2, n - 1} if n else ())

@@ -34,4 +34,6 @@ def test_two_steps_match_the_hand_computation() -> None:
 
 def test_bad_hyperparameters_are_refused() -> None:
     with pytest.raises(ValueError, match="alpha"):
-        RMSpropGraves([torch.zeros(1, requires_grad=True)], alpha=1.0)
+        RMSpropGraves(
+            [torch.zeros(1, requires_grad=True)], lr=0.1, alpha=1.0, momentum=0.0, eps=0.01
+        )

@@ -14,11 +14,13 @@ class RMSpropGraves(Optimizer):
     def __init__(
         self,
         params: Iterable[torch.Tensor],
-        lr: float = 2.5e-4,
-        alpha: float = 0.95,
-        momentum: float = 0.0,
-        eps: float = 1e-4,
+        *,
+        lr: float,
+        alpha: float,
+        momentum: float,
+        eps: float,
     ) -> None:
+        """The values come from `conf/agent/dqn.yaml` (`agent.optimizer`), not from here."""
         if lr <= 0 or not 0 <= alpha < 1 or momentum < 0 or eps <= 0:
             raise ValueError(
                 f"RMSpropGraves: bad lr={lr}, alpha={alpha}, momentum={momentum}, eps={eps}"

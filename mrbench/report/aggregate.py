@@ -14,6 +14,8 @@ from typing import Any
 import pandas as pd
 import yaml
 
+from mrbench.runs import config_diff
+
 
 class ReportError(ValueError):
     """The folders given hold nothing a report can be made of."""
@@ -90,13 +92,6 @@ def _without_seed(config: dict[str, Any]) -> str:
     return json.dumps({k: v for k, v in config.items() if k != "seed"}, sort_keys=True)
 
 
-def _differing_keys(a: Any, b: Any, prefix: str = "") -> list[str]:
-    if isinstance(a, dict) and isinstance(b, dict):
-        keys = sorted(set(a) | set(b))
-        return [d for k in keys for d in _differing_keys(a.get(k), b.get(k), f"{prefix}{k}.")]
-    return [] if a == b else [prefix.rstrip(".")]
-
-
 def load(paths: list[Path]) -> dict[str, Experiment]:
     """Every trial under `paths`, grouped; a `ReportError` if there is none."""
     metas: list[Path] = []
@@ -131,7 +126,7 @@ def load(paths: list[Path]) -> dict[str, Experiment]:
             continue
         cond = exp.conditions.setdefault(data.condition, Condition(data.condition, []))
         if cond.trials and _without_seed(cond.trials[0].config) != _without_seed(data.config):
-            keys = _differing_keys(cond.trials[0].config, data.config)
+            keys = config_diff(cond.trials[0].config, data.config)
             keys = [k for k in keys if k != "seed"]
             exp.excluded.append(
                 (

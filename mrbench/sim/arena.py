@@ -28,6 +28,14 @@ class Box:
     hy: float
     yaw: float = 0.0
 
+    def corners(self) -> np.ndarray:
+        """The four corners, counter-clockwise. (4, 2)."""
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        local = np.array(
+            [(-self.hx, -self.hy), (self.hx, -self.hy), (self.hx, self.hy), (-self.hx, self.hy)]
+        )
+        return local @ np.array([[c, s], [-s, c]]) + (self.x, self.y)
+
 
 @dataclass(frozen=True)
 class Cylinder:
