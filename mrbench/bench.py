@@ -8,21 +8,24 @@ experiment's real step, update and evaluation counts.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import resource
 import time
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 import torch
 from torch.utils.flop_counter import FlopCounterMode
 
-from mrbench.config import compose
+from mrbench.config import CAMERA_BACKENDS, compose
 from mrbench.env import MultiRobotEnv
 from mrbench.evaluate import Evaluator
 from mrbench.learn.curriculum import stages
 from mrbench.learn.dqn import DQNAgent, Mode
+from mrbench.sim.world import images_of
 from mrbench.trial import evaluation_steps
 
 
@@ -37,6 +40,24 @@ def _time(fn: Callable[[], Any], repeat: int, warmup: int = 3) -> float:
             fn()
         best = min(best, (time.perf_counter() - start) / repeat)
     return best
+
+
+def cpu() -> dict[str, Any]:
+    """The CPU's model and the bf16 units torch can use (AMX tiles, AVX-512 BF16)."""
+    model, flags = "unknown", set()
+    with contextlib.suppress(OSError):
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            key, _, value = line.partition(":")
+            if key.strip() == "model name":
+                model = value.strip()
+            elif key.strip() == "flags":
+                flags = set(value.split())
+    return {
+        "model": model,
+        "amx_bf16": "amx_bf16" in flags,
+        "avx512_bf16": "avx512_bf16" in flags,
+        "default_precision": str(compose().agent.precision),
+    }
 
 
 def matmul_peak(dtype: torch.dtype, n: int = 1024) -> float:
@@ -73,7 +94,7 @@ def bench(steps: int = 150) -> dict[str, Any]:
     """Every measurement; `steps` sets the length of the short trials."""
     torch.set_num_threads(1)
     cores = os.cpu_count() or 1
-    results: dict[str, Any] = {"cores": cores, "torch_threads": 1}
+    results: dict[str, Any] = {"cores": cores, "torch_threads": 1, "cpu": cpu()}
     peak32, peak16 = matmul_peak(torch.float32), matmul_peak(torch.bfloat16)
     results["matmul_peak_gflops_per_core"] = {"fp32": peak32, "bf16": peak16}
 
@@ -105,6 +126,8 @@ def bench(steps: int = 150) -> dict[str, Any]:
     full = compose()
     agents = list(full.robots.agents)
     learners = {a: _agent(full, i) for i, a in enumerate(agents)}
+    for learner in learners.values():  # a full trial's memory: every replay memory full
+        learner.replay.frames.fill(1)
     evaluator = Evaluator(full, agents, int(full.train.eval_runs))
     start = time.perf_counter()
     rows, _ = evaluator.run(0, learners)
@@ -117,16 +140,12 @@ def bench(steps: int = 150) -> dict[str, Any]:
         "ms_per_test_step": 1e3 * eval_s / max(eval_steps, 1),
     }
 
-    # the renderer
-    env = MultiRobotEnv(full, mode="train")
-    env.reset(seed=0)
-    per_call = _time(env.world.images, 30)
-    rng = np.random.default_rng(0)
-    step = _time(lambda: env.step({a: int(rng.integers(5)) for a in agents}), 100)
-    results["camera"] = {
-        "pybullet": {"images_per_s": len(agents) / per_call, "ms_per_env_step": 1e3 * step}
-    }
-    env.close()
+    # the renderers: one world's step (3 images) and the evaluation's 10 worlds in one call
+    results["camera"] = {b: _camera(full, b) for b in CAMERA_BACKENDS}
+    reference = results["camera"]["pybullet"]["images_per_s"]
+    for row in results["camera"].values():
+        row["speedup_vs_pybullet"] = row["images_per_s"] / reference
+        row["speedup_vs_pybullet_10_worlds"] = row["images_per_s_10_worlds"] / reference
 
     # short real trials: env steps per second with and without the updates
     trial_rates = {}
@@ -139,6 +158,27 @@ def bench(steps: int = 150) -> dict[str, Any]:
     results["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     results.update(project(results, cores))
     return results
+
+
+def _camera(cfg: Any, backend: str) -> dict[str, float]:
+    """Images per second, alone and for 10 worlds at once, and one env step's cost."""
+    cfg = compose([f"camera={backend}"])
+    agents = list(cfg.robots.agents)
+    envs = [MultiRobotEnv(cfg, mode="train") for _ in range(int(cfg.train.eval_runs))]
+    for j, env in enumerate(envs):
+        env.reset(seed=j)
+    worlds = [env.world for env in envs]
+    per_world = _time(worlds[0].images, 30)
+    per_all = _time(lambda: images_of(worlds), 10)
+    rng = np.random.default_rng(0)
+    step = _time(lambda: envs[0].step({a: int(rng.integers(5)) for a in agents}), 100)
+    for env in envs:
+        env.close()
+    return {
+        "images_per_s": len(agents) / per_world,
+        "images_per_s_10_worlds": len(agents) * len(worlds) / per_all,
+        "ms_per_env_step": 1e3 * step,
+    }
 
 
 def _steps_per_s(cfg: Any, present: list[str], learn: bool, steps: int) -> float:
@@ -198,7 +238,10 @@ def project(results: dict[str, Any], cores: int) -> dict[str, Any]:
 def table(results: dict[str, Any]) -> str:
     """The terminal view of `bench`'s results."""
     u = results["update"]
+    info = results["cpu"]
     lines = [
+        f"cpu: {info['model']} (AMX bf16: {info['amx_bf16']}, AVX-512 BF16: "
+        f"{info['avx512_bf16']}); default agent.precision={info['default_precision']}",
         f"matmul peak per core: fp32 {results['matmul_peak_gflops_per_core']['fp32']:.0f} GFLOP/s, "
         f"bf16 {results['matmul_peak_gflops_per_core']['bf16']:.0f} GFLOP/s",
         f"DQN update ({results['update_gflop']:.2f} GFLOP):",
@@ -214,13 +257,18 @@ def table(results: dict[str, Any]) -> str:
     lines.append(
         f"one evaluation (10 test runs, {e['test_run_steps']} steps): {e['seconds']:.1f} s"
     )
-    c = results["camera"]["pybullet"]
-    lines.append(
-        f"camera pybullet: {c['images_per_s']:.0f} images/s; env step {c['ms_per_env_step']:.2f} ms"
-    )
+    for name, c in results["camera"].items():
+        lines.append(
+            f"camera {name:8s}: {c['images_per_s']:6.0f} images/s "
+            f"(×{c['speedup_vs_pybullet']:.1f}), "
+            f"10 worlds at once {c['images_per_s_10_worlds']:6.0f} images/s "
+            f"(×{c['speedup_vs_pybullet_10_worlds']:.1f}); env step {c['ms_per_env_step']:.2f} ms"
+        )
     for name, rate in results["trial_steps_per_s"].items():
         lines.append(f"trial steps/s {name:18s} {rate:7.1f}")
-    lines.append(f"peak RSS: {results['peak_rss_mb']:.0f} MB")
+    lines.append(
+        f"peak RSS (3 full replay memories, 10 test worlds): {results['peak_rss_mb']:.0f} MB"
+    )
     for name, s in results["projected_trial_s"].items():
         lines.append(f"projected trial ({name}): {s / 60:.0f} min")
     lines.append(

@@ -196,7 +196,7 @@ SCHEMAS: Final[dict[str, type]] = {
 DEVICES: Final = ("cpu", "cuda")
 PRECISIONS: Final = ("fp32", "bf16")
 ARENA_KINDS: Final = ("ring", "oval")
-CAMERA_BACKENDS: Final = ("pybullet",)
+CAMERA_BACKENDS: Final = ("pybullet", "raycast")
 
 
 # --- composition -----------------------------------------------------------------------

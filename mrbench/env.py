@@ -18,7 +18,7 @@ from pettingzoo import ParallelEnv
 from mrbench.config import ConfigError, compose
 from mrbench.reward import is_far, reward
 from mrbench.sim.arena import Arena
-from mrbench.sim.world import World
+from mrbench.sim.world import World, images_of
 
 MODES: Final = ("train", "test")
 
@@ -92,15 +92,26 @@ class MultiRobotEnv(ParallelEnv):
         return obs, self._infos(collisions, self.world.sensors())
 
     def step(self, actions: dict[str, int]) -> tuple[dict, dict, dict, dict, dict]:
+        acts, collisions = self._move(actions)
+        return self._observe(acts, collisions, self.world.images())
+
+    def _move(self, actions: dict[str, int]) -> tuple[np.ndarray, list[str | None]]:
+        """A step's first half: move, collide, restart (train); no images yet."""
         acts = np.array([int(actions[a]) for a in self.agents], dtype=np.int64)  # (N,)
         collisions = self.world.step(acts, self.rng)
-        restarted = self.mode == "train" and any(c is not None for c in collisions)
-        if restarted:
+        if self.mode == "train":
             for i, c in enumerate(collisions):
                 if c is not None:
                     self.world.restart(i)
         self.t += 1
-        previous, self._images = self._images, self.world.images()
+        return acts, collisions
+
+    def _observe(
+        self, acts: np.ndarray, collisions: list[str | None], images: np.ndarray
+    ) -> tuple[dict, dict, dict, dict, dict]:
+        """A step's second half, from the new images (N, H, W) uint8: the step's results."""
+        restarted = self.mode == "train" and any(c is not None for c in collisions)
+        previous, self._images = self._images, images
         self._track_progress()
         sensors = self.world.sensors()  # (N, 8) m
         infos = self._infos(collisions, sensors)
@@ -163,6 +174,18 @@ class MultiRobotEnv(ParallelEnv):
             }
             for i, agent in enumerate(self.agents)
         }
+
+
+def step_all(
+    envs: list[MultiRobotEnv], actions: list[dict[str, int]]
+) -> list[tuple[dict, dict, dict, dict, dict]]:
+    """`env.step` for worlds in lockstep; the ray-cast camera renders them in one call."""
+    moved = [env._move(a) for env, a in zip(envs, actions, strict=True)]
+    images = images_of([env.world for env in envs])
+    return [
+        env._observe(acts, collisions, img)
+        for env, (acts, collisions), img in zip(envs, moved, images, strict=True)
+    ]
 
 
 def make_env(

@@ -13,7 +13,7 @@ from typing import Any, Final
 
 import numpy as np
 
-from mrbench.env import MultiRobotEnv
+from mrbench.env import MultiRobotEnv, step_all
 from mrbench.learn.dqn import DQNAgent
 from mrbench.metrics import Overtakes
 
@@ -111,10 +111,11 @@ class Evaluator:
                 for a in self.present
             }
             still = []
-            for n, j in enumerate(alive):
-                o, rewards, terms, truncs, infos = self.envs[j].step(
-                    {a: int(actions[a][n]) for a in self.present}
-                )
+            steps = step_all(
+                [self.envs[j] for j in alive],
+                [{a: int(actions[a][n]) for a in self.present} for n in range(len(alive))],
+            )
+            for j, (o, rewards, terms, truncs, infos) in zip(alive, steps, strict=True):
                 obs[j], last[j] = o, infos
                 counters[j].update(infos)
                 row = rows[j]

@@ -1,8 +1,9 @@
-"""The three-valued camera: FOV conversion, what a robot sees, and never itself."""
+"""The three-valued camera, both backends: FOV conversion, what a robot sees, never itself."""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 
 import numpy as np
 import pytest
@@ -14,6 +15,24 @@ from mrbench.sim.world import World
 from tests.conftest import NOISE_OFF
 
 ROAD, ROBOT, OTHER = 255, 127, 0
+BACKENDS = pytest.mark.parametrize("backend", ["pybullet", "raycast"])
+
+
+@pytest.fixture
+def world_on(backend: str) -> Iterator:
+    """Like `world_at`, with the camera backend of the test's parameter."""
+    cfg = compose([*NOISE_OFF, f"camera={backend}"])
+    made: list[World] = []
+
+    def build(poses: list[tuple[float, float, float]], agents: list[str]) -> World:
+        world = World(Arena.from_config(cfg.arena), cfg.robots, cfg.camera, agents)
+        world.place(np.array(poses, dtype=np.float64))
+        made.append(world)
+        return world
+
+    yield build
+    for world in made:
+        world.close()
 
 
 def test_horizontal_fov_converts_to_pybullets_vertical() -> None:
@@ -23,13 +42,14 @@ def test_horizontal_fov_converts_to_pybullets_vertical() -> None:
     assert vertical_fov_deg(90.0, 100, 100) == pytest.approx(90.0)
 
 
-def _robot_columns_at(angle_deg: float) -> np.ndarray:
+def _robot_columns_at(angle_deg: float, backend: str) -> np.ndarray:
     """Columns where a robot 1 m from the camera, `angle_deg` left of its axis, shows."""
-    cfg = compose([*NOISE_OFF, "arena.outer_length=12", "arena.outer_width=12"])
+    big = ["arena.outer_length=12", "arena.outer_width=12", f"camera={backend}"]
+    cfg = compose([*NOISE_OFF, *big])
     world = World(Arena.from_config(cfg.arena), cfg.robots, cfg.camera, ["slow", "fast_1"])
     try:
         observer = np.array([-3.0, -3.5, 0.0])
-        eye = world.camera.eye(observer)[0]
+        eye = observer[:2] + [world.radius + cfg.camera.mount_gap, 0.0]  # facing +x
         a = math.radians(angle_deg)
         world.place(np.array([observer, [eye[0] + math.cos(a), eye[1] + math.sin(a), 0.0]]))
         return np.flatnonzero(np.any(world.images()[0] == ROBOT, axis=0))
@@ -37,23 +57,25 @@ def _robot_columns_at(angle_deg: float) -> np.ndarray:
         world.close()
 
 
-def test_the_view_spans_120_degrees_horizontally() -> None:
+@BACKENDS
+def test_the_view_spans_120_degrees_horizontally(backend: str) -> None:
     # Pinhole, camera pitched 15°: a point at camera height and horizontal angle φ lands at
     # column 24 - 24 tan φ / (cos 15° tan 60°). A disc of radius 0.11 m at 1 m spans ±6.3°.
     def column(phi: float) -> float:
         return 24 - 24 * math.tan(math.radians(phi)) / (math.cos(math.radians(15)) * math.sqrt(3))
 
-    seen = _robot_columns_at(50.0)
+    seen = _robot_columns_at(50.0, backend)
     assert seen.min() == pytest.approx(column(56.3), abs=1.5)
     assert seen.max() == pytest.approx(column(43.7), abs=1.5)
-    assert len(_robot_columns_at(-50.0)) == len(seen)  # and mirrored on the right
+    assert len(_robot_columns_at(-50.0, backend)) == len(seen)  # and mirrored on the right
     # Its near edge at 68.7°: outside a 120° view (it would show if 120° were taken as
     # pybullet's vertical fov, which makes the horizontal one 144°).
-    assert len(_robot_columns_at(75.0)) == 0
+    assert len(_robot_columns_at(75.0, backend)) == 0
 
 
-def test_straight_corridor_looks_symmetric(world_at) -> None:
-    world = world_at([(-0.6, 0.6, 0.0)], ["slow"])  # centre line, looking down the top straight
+@BACKENDS
+def test_straight_corridor_looks_symmetric(world_on) -> None:
+    world = world_on([(-0.6, 0.6, 0.0)], ["slow"])  # centre line, looking down the top straight
     image = world.images()[0]  # (27, 48) uint8
     assert set(np.unique(image)) <= {ROAD, OTHER}
     # The tiny renderer samples column u at x = u: the axis of symmetry is column 24.
@@ -64,8 +86,9 @@ def test_straight_corridor_looks_symmetric(world_at) -> None:
     assert np.all(image[:5] == OTHER)  # above the walls: black
 
 
-def test_robot_ahead_is_grey_in_the_middle_columns(world_at) -> None:
-    world = world_at([(-0.6, 0.6, 0.0), (-0.1, 0.6, 0.0)], ["slow", "fast_1"])
+@BACKENDS
+def test_robot_ahead_is_grey_in_the_middle_columns(world_on) -> None:
+    world = world_on([(-0.6, 0.6, 0.0), (-0.1, 0.6, 0.0)], ["slow", "fast_1"])
     image = world.images()[0]
     columns = np.flatnonzero(np.any(image == ROBOT, axis=0))
     assert len(columns) >= 4
@@ -73,8 +96,9 @@ def test_robot_ahead_is_grey_in_the_middle_columns(world_at) -> None:
     assert set(np.unique(image)) == {ROAD, ROBOT, OTHER}
 
 
-def test_a_robot_never_sees_its_own_body(world_at) -> None:
-    world = world_at([(0.0, 0.6, 0.0)], ["slow"])  # alone: any 127 pixel would be itself
+@BACKENDS
+def test_a_robot_never_sees_its_own_body(world_on) -> None:
+    world = world_on([(0.0, 0.6, 0.0)], ["slow"])  # alone: any 127 pixel would be itself
     rng = np.random.default_rng(0)
     for _ in range(60):
         while True:

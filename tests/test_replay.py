@@ -122,3 +122,15 @@ def test_state_dict_round_trips() -> None:
     x, y = a.sample(8, np.random.default_rng(4)), b.sample(8, np.random.default_rng(4))
     for u, v in zip(x, y, strict=True):
         assert u.equal(v)
+
+
+def test_samples_reuse_one_set_of_buffers() -> None:
+    """The hot path allocates no batch: each sample overwrites the same tensors."""
+    memory = ReplayMemory(50, (27, 48))
+    fill(memory, 30)
+    first = memory.sample(8, np.random.default_rng(0))
+    pointers = [t.data_ptr() for t in first]
+    second = memory.sample(8, np.random.default_rng(1))
+    assert [t.data_ptr() for t in second] == pointers
+    cur = second.obs[:, 0, 0, 0].numpy().astype(int)
+    assert np.all(second.next_obs[:, 0, 0, 0].numpy() == cur + 1)

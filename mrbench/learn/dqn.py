@@ -39,7 +39,8 @@ class DQNAgent:
     ) -> None:
         self.cfg, self.n_actions, self.rng = cfg, n_actions, rng
         self.device = torch.device(device)
-        self.q = QNetwork(obs_shape, n_actions, cfg.network).to(self.device)
+        precision = str(cfg.precision)
+        self.q = QNetwork(obs_shape, n_actions, cfg.network, precision).to(self.device)
         self.target = copy.deepcopy(self.q).requires_grad_(False)
         self.optimizer = RMSpropGraves(self.q.parameters(), **cfg.optimizer)
         self.replay = ReplayMemory(int(cfg.replay_capacity), obs_shape[1:])
@@ -91,22 +92,14 @@ class DQNAgent:
             return None
         return self.update()
 
-    def _autocast(self) -> torch.autocast:
-        """`agent.precision=bf16`: bf16 matmuls (AMX where the CPU has it), fp32 weights."""
-        bf16 = str(self.cfg.get("precision", "fp32")) == "bf16"
-        return torch.autocast(self.device.type, dtype=torch.bfloat16, enabled=bf16)
-
     def update(self) -> float:
         """One minibatch step on the Huber loss of eq. 2–3; refresh the target every C."""
         batch = self.replay.sample(int(self.cfg.batch_size), self.rng)
-        obs = batch.obs.to(self.device)
-        actions = batch.actions.to(self.device)
-        with self._autocast():
-            q = self.q(obs).gather(1, actions[:, None]).squeeze(1).float()
-            with torch.no_grad():
-                best = self.target(batch.next_obs.to(self.device)).max(dim=1).values.float()
-            dones = batch.dones.to(self.device)
-            y = batch.rewards.to(self.device) + self.cfg.gamma * (1.0 - dones) * best
+        obs, actions, rewards, next_obs, dones = (t.to(self.device) for t in batch)
+        q = self.q(obs).gather(1, actions[:, None]).squeeze(1)  # (B,) float32
+        with torch.no_grad():
+            best = self.target(next_obs).max(dim=1).values
+            y = rewards + self.cfg.gamma * (1.0 - dones) * best
         loss = F.smooth_l1_loss(q, y)  # eq. 3: ½δ² for |δ| < 1, |δ| − ½ otherwise
         self.optimizer.zero_grad(set_to_none=True)
         loss.backward()

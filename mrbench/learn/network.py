@@ -13,10 +13,17 @@ class QNetwork(nn.Module):
 
     conv 32@8×8 stride 1 → pool 2 → conv 32@8×8 → pool 2 → 192 → FC 256 → A, ReLU after
     each hidden stage (SPEC §2). Max-pool and ReLU commute, so pooling first is exact.
+    `precision="bf16"` runs the convolutions (≈ all the FLOPs) under bf16 autocast and the
+    small fully connected head in fp32, so Q-values and TD targets keep fp32 resolution.
     """
 
-    def __init__(self, in_shape: tuple[int, int, int], n_actions: int, cfg: Any) -> None:
+    def __init__(
+        self, in_shape: tuple[int, int, int], n_actions: int, cfg: Any, precision: str = "fp32"
+    ) -> None:
         super().__init__()
+        if precision not in ("fp32", "bf16"):
+            raise ValueError(f"agent.precision={precision!r} is not allowed: one of fp32, bf16")
+        self.bf16 = precision == "bf16"
         c, f, k, pool = in_shape[0], int(cfg.filters), int(cfg.kernel), int(cfg.pool)
         self.features = nn.Sequential(
             nn.Conv2d(c, f, k),
@@ -38,4 +45,6 @@ class QNetwork(nn.Module):
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
         x = obs.float() if obs.dtype != torch.uint8 else obs.float().div_(255.0)
         x = x.contiguous(memory_format=torch.channels_last)
-        return self.head(self.features(x))
+        with torch.autocast(x.device.type, dtype=torch.bfloat16, enabled=self.bf16):
+            features = self.features(x)  # (N, 192), bf16 under autocast
+        return self.head(features.float())

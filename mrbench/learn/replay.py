@@ -16,6 +16,8 @@ import torch
 
 
 class Batch(NamedTuple):
+    """Views of the memory's own batch buffers: valid until its next `sample`."""
+
     obs: torch.Tensor  # (B, 2, H, W) uint8: current and previous frame
     actions: torch.Tensor  # (B,) int64
     rewards: torch.Tensor  # (B,) float32, after profit sharing
@@ -37,6 +39,7 @@ class ReplayMemory:
         self.starts = np.zeros(capacity, np.bool_)  # the transition begins an episode
         self.open = np.zeros(capacity, np.bool_)  # its next frame will never come (cut off)
         self.count = 0  # transitions ever added; the newest has global index count - 1
+        self._buffers: dict[int, tuple[Batch, tuple[np.ndarray, ...]]] = {}  # by batch size
 
     def __len__(self) -> int:
         return min(self.count, self.capacity)
@@ -89,21 +92,39 @@ class ReplayMemory:
                 return self._gather(picked)
         raise ValueError("replay memory: every stored transition is cut off")
 
+    def _buffers_for(self, batch_size: int) -> tuple[Batch, tuple[np.ndarray, ...]]:
+        """Preallocated sample buffers: a Batch of tensors and the numpy arrays they share."""
+        if batch_size not in self._buffers:
+            frame_shape = self.frames.shape[1:]
+            arrays = (
+                np.empty((batch_size, 2, *frame_shape), np.uint8),  # obs
+                np.empty(batch_size, np.int64),  # actions
+                np.empty(batch_size, np.float32),  # rewards
+                np.empty((batch_size, 2, *frame_shape), np.uint8),  # next_obs
+                np.empty(batch_size, np.float32),  # dones
+                np.empty(batch_size, np.bool_),  # dones, as stored
+                np.empty((batch_size, 2), np.int64),  # frame slots of the states
+            )
+            batch = Batch(*(torch.from_numpy(a) for a in arrays[:5]))
+            self._buffers[batch_size] = batch, arrays
+        return self._buffers[batch_size]
+
     def _gather(self, j: np.ndarray) -> Batch:
+        """Fill the batch buffers in place: no allocation per sample beyond the index maths."""
+        batch, arrays = self._buffers_for(len(j))
+        obs, actions, rewards, next_obs, dones, done_flags, slots = arrays
         i = j % self.capacity
-        f = self.capacity + 1
-        cur = self.frames[j % f]
-        prev = np.where(self.starts[i, None, None], cur, self.frames[(j - 1) % f])
-        nxt = self.frames[(j + 1) % f]
-        obs = np.stack([cur, prev], axis=1)  # (B, 2, H, W) uint8
-        next_obs = np.stack([nxt, cur], axis=1)
-        return Batch(
-            torch.from_numpy(obs),
-            torch.from_numpy(self.actions[i]),
-            torch.from_numpy(self.rewards[i]),
-            torch.from_numpy(next_obs),
-            torch.from_numpy(self.dones[i].astype(np.float32)),
-        )
+        slots[:, 0] = j
+        slots[:, 1] = np.where(self.starts[i], j, j - 1)  # an episode's start repeats its frame
+        np.take(self.frames, slots, axis=0, out=obs, mode="wrap")  # (B, 2, H, W) uint8, mod C+1
+        slots[:, 1] = j
+        slots[:, 0] = j + 1
+        np.take(self.frames, slots, axis=0, out=next_obs, mode="wrap")
+        np.take(self.actions, i, out=actions)
+        np.take(self.rewards, i, out=rewards)
+        np.take(self.dones, i, out=done_flags)
+        dones[:] = done_flags
+        return batch
 
     _ARRAYS = ("frames", "actions", "rewards", "dones", "starts", "open")
 

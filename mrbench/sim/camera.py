@@ -59,3 +59,11 @@ class PybulletCamera:
         )
         seg = np.asarray(seg, dtype=np.int64).reshape(self.height, self.width)
         return self.lut[seg + 1]
+
+    def images(self, poses: np.ndarray) -> np.ndarray:
+        """Every robot's image. (N, 3) → (N, H, W) uint8."""
+        return np.stack([self.render(pose) for pose in poses])
+
+    def image(self, poses: np.ndarray, i: int) -> np.ndarray:
+        """Robot i's image. (N, 3) → (H, W) uint8."""
+        return self.render(poses[i])

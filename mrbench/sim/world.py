@@ -18,6 +18,7 @@ from mrbench.sim import kinematics
 from mrbench.sim.arena import Arena
 from mrbench.sim.bullet import p
 from mrbench.sim.camera import PybulletCamera
+from mrbench.sim.raycast import RaycastCamera, others_of
 
 WALL: Final = "wall"
 ROBOT: Final = "robot"
@@ -56,7 +57,11 @@ class World:
         lut = np.full(p.getNumBodies(physicsClientId=self.client) + 1, values.other, np.uint8)
         lut[np.asarray(road_ids) + 1] = values.road
         lut[np.asarray(self.robot_ids) + 1] = values.robot
-        self.camera = PybulletCamera(self.client, camera, self.radius, lut)
+        self.camera: PybulletCamera | RaycastCamera
+        if camera.backend == "raycast":
+            self.camera = RaycastCamera(camera, arena, self.radius, self.height)
+        else:
+            self.camera = PybulletCamera(self.client, camera, self.radius, lut)
 
     # --- construction --------------------------------------------------------------------
 
@@ -162,7 +167,7 @@ class World:
         last = blocked[0] - 1 if len(blocked) else len(distances) - 1
         self.poses[i, :2] = xy[max(last, 0)]
         self._sync(i)
-        image = self.camera.render(self.poses[i])  # (H, W) uint8
+        image = self.camera.image(self.poses, i)  # (H, W) uint8
         half = image.shape[1] // 2
         left = np.count_nonzero(image[:, :half] == self.road_value)
         right = np.count_nonzero(image[:, image.shape[1] - half :] == self.road_value)
@@ -188,4 +193,20 @@ class World:
 
     def images(self) -> np.ndarray:
         """Every robot's camera image. (N, H, W) uint8."""
-        return np.stack([self.camera.render(pose) for pose in self.poses])
+        return self.camera.images(self.poses)
+
+
+def images_of(worlds: list[World]) -> list[np.ndarray]:
+    """Every robot's image in each world, (N, H, W) uint8 each: the ray-cast camera renders
+    all worlds in one call (the evaluation's 10 worlds step in lockstep)."""
+    cameras = [w.camera for w in worlds]
+    if not worlds or not all(isinstance(c, RaycastCamera) for c in cameras):
+        return [w.images() for w in worlds]
+    counts = {len(w.agents) for w in worlds}
+    if len(counts) > 1:
+        return [w.images() for w in worlds]
+    camera = cameras[0]
+    assert isinstance(camera, RaycastCamera)
+    poses = np.concatenate([w.poses for w in worlds])  # (W·N, 3)
+    others = np.concatenate([others_of(w.poses) for w in worlds])  # (W·N, N − 1, 2)
+    return np.split(camera.render(poses, others), len(worlds))

@@ -1,0 +1,95 @@
+"""The ray-cast camera against the reference, pybullet's tiny renderer, pixel by pixel."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from mrbench.config import compose
+from mrbench.env import MultiRobotEnv
+from mrbench.sim.arena import Arena
+from mrbench.sim.raycast import RaycastCamera, others_of
+from mrbench.sim.world import World, images_of
+
+
+def _scenes(arena: Arena, radius: float, n: int, robots: int, seed: int) -> list[np.ndarray]:
+    """Random poses on the road, the discs clear of the walls and of each other."""
+    rng = np.random.default_rng(seed)
+    (ax, ay) = arena.outer
+    scenes = []
+    while len(scenes) < n:
+        xy = rng.uniform([-ax, -ay], [ax, ay], (robots, 2))
+        if np.any(arena.clearance(xy) <= radius):
+            continue
+        gaps = np.linalg.norm(xy[:, None] - xy[None], axis=-1) + np.eye(robots) * 9
+        if gaps.min() <= 2 * radius:
+            continue
+        scenes.append(np.column_stack([xy, rng.uniform(-math.pi, math.pi, robots)]))
+    return scenes
+
+
+@pytest.mark.parametrize(("arena", "scenes"), [("ring", 300), ("oval", 100)])
+def test_agrees_with_pybullet_on_random_scenes(arena: str, scenes: int) -> None:
+    cfg = compose([f"arena={arena}", "camera=pybullet"])
+    world = World(Arena.from_config(cfg.arena), cfg.robots, cfg.camera)
+    ray = RaycastCamera(cfg.camera, world.arena, world.radius, world.height)
+    try:
+        same = total = 0
+        kinds = set()
+        for poses in _scenes(world.arena, world.radius, scenes, 3, seed=1):
+            world.place(poses)
+            reference, cast = world.images(), ray.images(poses)
+            same += int(np.count_nonzero(reference == cast))
+            total += reference.size
+            kinds |= set(np.unique(cast).tolist())
+    finally:
+        world.close()
+    assert kinds == {0, 127, 255}  # the scenes show road, robots and walls
+    assert same / total >= 0.995  # measured: ring 99.97 %, oval 99.92 %
+
+
+def test_sampling_offsets_are_pybullets() -> None:
+    """One pixel off loses the agreement (it is not luck)."""
+    cfg = compose(["camera=pybullet"])
+    world = World(Arena.from_config(cfg.arena), cfg.robots, cfg.camera, ["slow"])
+    ray = RaycastCamera(cfg.camera, world.arena, world.radius, world.height)
+    try:
+        world.place(np.array([[-0.6, 0.6, 0.0]]))  # down the top straight
+        reference = world.images()[0]
+    finally:
+        world.close()
+    cast = ray.images(np.array([[-0.6, 0.6, 0.0]]))[0]
+    assert np.mean(cast == reference) >= 0.998
+    shifted = np.roll(cast, 1, axis=0)
+    assert np.mean(shifted == reference) < 0.97
+
+
+def test_the_backend_is_a_config_choice_and_worlds_render_together() -> None:
+    cfg = compose(["camera=raycast"])
+    envs = [MultiRobotEnv(cfg, mode="test") for _ in range(3)]
+    try:
+        assert all(isinstance(env.world.camera, RaycastCamera) for env in envs)
+        for j, env in enumerate(envs):
+            env.reset(seed=j)
+        together = images_of([env.world for env in envs])
+        for env, images in zip(envs, together, strict=True):
+            np.testing.assert_array_equal(images, env.world.images())
+    finally:
+        for env in envs:
+            env.close()
+
+
+def test_a_lone_robot_sees_no_robot_and_absent_robots_are_nan() -> None:
+    cfg = compose([])
+    arena = Arena.from_config(cfg.arena)
+    ray = RaycastCamera(cfg.camera, arena, 0.11, 0.34)
+    poses = np.array([[-0.6, 0.6, 0.0], [-0.1, 0.6, 0.0]])  # the second 0.5 m ahead
+    with_robot = ray.images(poses)[0]
+    assert np.any(with_robot == 127)
+    absent = ray.render(poses[:1], np.full((1, 1, 2), np.nan))[0]
+    alone = ray.images(poses[:1])[0]
+    np.testing.assert_array_equal(absent, alone)
+    assert not np.any(alone == 127)
+    assert others_of(poses).shape == (2, 1, 2) and others_of(poses[:1]).shape == (1, 0, 2)
