@@ -49,7 +49,7 @@ def _robot_columns_at(angle_deg: float, backend: str) -> np.ndarray:
     world = World(Arena.from_config(cfg.arena), cfg.robots, cfg.camera, ["slow", "fast_1"])
     try:
         observer = np.array([-3.0, -3.5, 0.0])
-        eye = observer[:2] + [world.radius + cfg.camera.mount_gap, 0.0]  # facing +x
+        eye = observer[:2] + np.array([world.radius + cfg.camera.mount_gap, 0.0])  # facing +x
         a = math.radians(angle_deg)
         world.place(np.array([observer, [eye[0] + math.cos(a), eye[1] + math.sin(a), 0.0]]))
         return np.flatnonzero(np.any(world.images()[0] == ROBOT, axis=0))
