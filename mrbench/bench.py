@@ -9,10 +9,12 @@ experiment's real step, update and evaluation counts.
 from __future__ import annotations
 
 import contextlib
+import multiprocessing
 import os
 import resource
 import time
 from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -20,29 +22,37 @@ import numpy as np
 import torch
 from torch.utils.flop_counter import FlopCounterMode
 
-from mrbench.config import CAMERA_BACKENDS, compose
+from mrbench.config import CAMERA_BACKENDS, PRECISIONS, compose
 from mrbench.env import MultiRobotEnv
 from mrbench.evaluate import Evaluator
 from mrbench.learn.curriculum import stages
 from mrbench.learn.dqn import DQNAgent, Mode
+from mrbench.learn.group import LearnerGroup, update_all
 from mrbench.sim.world import images_of
-from mrbench.trial import evaluation_steps
+from mrbench.trial import evaluation_steps, together
 
 
-def _time(fn: Callable[[], Any], repeat: int, warmup: int = 3) -> float:
-    """Seconds per call, the best of three rounds of `repeat` calls."""
+def _time(
+    fn: Callable[[], Any], repeat: int, warmup: int = 3, sync: Callable[[], Any] | None = None
+) -> float:
+    """Seconds per call, the best of three rounds of `repeat` calls (`sync`: wait for a
+    GPU's queue before reading the clock)."""
     for _ in range(warmup):
         fn()
     best = float("inf")
     for _ in range(3):
+        if sync:
+            sync()
         start = time.perf_counter()
         for _ in range(repeat):
             fn()
+        if sync:
+            sync()
         best = min(best, (time.perf_counter() - start) / repeat)
     return best
 
 
-def cpu() -> dict[str, Any]:
+def cpu(cfg: Any) -> dict[str, Any]:
     """The CPU's model and the bf16 units torch can use (AMX tiles, AVX-512 BF16)."""
     model, flags = "unknown", set()
     with contextlib.suppress(OSError):
@@ -56,7 +66,7 @@ def cpu() -> dict[str, Any]:
         "model": model,
         "amx_bf16": "amx_bf16" in flags,
         "avx512_bf16": "avx512_bf16" in flags,
-        "default_precision": str(compose().agent.precision),
+        "precision": str(cfg.agent.precision),
     }
 
 
@@ -75,6 +85,7 @@ def _agent(cfg: Any, seed: int = 0) -> DQNAgent:
         (2, *frame_shape),
         n_actions,
         np.random.default_rng(seed),
+        device=str(cfg.device),
     )
     rng = np.random.default_rng(seed)
     for t in range(int(cfg.agent.batch_size) * 4):
@@ -90,29 +101,43 @@ def update_flops(cfg: Any) -> float:
     return counter.get_total_flops()
 
 
-def bench(steps: int = 150) -> dict[str, Any]:
-    """Every measurement; `steps` sets the length of the short trials."""
-    torch.set_num_threads(1)
+def bench(steps: int = 150, overrides: list[str] | tuple[str, ...] = ()) -> dict[str, Any]:
+    """Every measurement, on the config `overrides` compose (e.g. device=cuda);
+    `steps` sets the length of the short trials."""
+
+    def conf(*extra: str) -> Any:
+        return compose([*overrides, *extra])
+
+    full = conf()
+    torch.set_num_threads(int(full.threads))
+    device = str(full.device)
+    sync = torch.cuda.synchronize if device.startswith("cuda") else None
     cores = os.cpu_count() or 1
-    results: dict[str, Any] = {"cores": cores, "torch_threads": 1, "cpu": cpu()}
+    results: dict[str, Any] = {
+        "cores": cores,
+        "torch_threads": int(full.threads),
+        "device": device,
+        "overrides": list(overrides),
+        "cpu": cpu(full),
+    }
     peak32, peak16 = matmul_peak(torch.float32), matmul_peak(torch.bfloat16)
     results["matmul_peak_gflops_per_core"] = {"fp32": peak32, "bf16": peak16}
 
-    # the DQN update, each precision
-    cfg = compose(["agent.replay_capacity=1000"])
+    # the DQN update: each precision, and three robots' updates together (per robot)
+    small = "agent.replay_capacity=1000"
+    cfg = conf(small)
     flops = update_flops(cfg)
     results["update_gflop"] = flops / 1e9
     updates = {}
-    for precision in ("fp32", "bf16"):
-        agent = _agent(compose(["agent.replay_capacity=1000", f"agent.precision={precision}"]))
-        seconds = _time(agent.update, 20)
-        peak = peak32 if precision == "fp32" else peak16
-        updates[precision] = {
-            "ms": 1e3 * seconds,
-            "gflops": flops / seconds / 1e9,
-            "of_peak": flops / seconds / 1e9 / peak,
-        }
-    for row in updates.values():
+    for precision in PRECISIONS:
+        agent = _agent(conf(small, f"agent.precision={precision}"))
+        updates[precision] = {"ms": 1e3 * _time(agent.update, 20, sync=sync)}
+    group = LearnerGroup([_agent(cfg, k) for k in range(3)])
+    updates["fp32_together_3"] = {"ms": 1e3 * _time(group.update, 5, sync=sync) / 3}
+    for name, row in updates.items():
+        seconds = row["ms"] / 1e3
+        row["gflops"] = flops / seconds / 1e9
+        row["of_peak"] = row["gflops"] / (peak16 if name == "bf16" else peak32)
         row["speedup_vs_fp32"] = updates["fp32"]["ms"] / row["ms"]
     results["update"] = updates
 
@@ -123,7 +148,6 @@ def bench(steps: int = 150) -> dict[str, Any]:
         "batch_1": 1e3 * _time(lambda: agent.greedy(batch[:1]), 50),
         "batch_10": 1e3 * _time(lambda: agent.greedy(batch), 50),
     }
-    full = compose()
     agents = list(full.robots.agents)
     learners = {a: _agent(full, i) for i, a in enumerate(agents)}
     for learner in learners.values():  # a full trial's memory: every replay memory full
@@ -141,28 +165,62 @@ def bench(steps: int = 150) -> dict[str, Any]:
     }
 
     # the renderers: one world's step (3 images) and the evaluation's 10 worlds in one call
-    results["camera"] = {b: _camera(full, b) for b in CAMERA_BACKENDS}
+    results["camera"] = {b: _camera(conf(f"camera={b}")) for b in CAMERA_BACKENDS}
     reference = results["camera"]["pybullet"]["images_per_s"]
     for row in results["camera"].values():
         row["speedup_vs_pybullet"] = row["images_per_s"] / reference
         row["speedup_vs_pybullet_10_worlds"] = row["images_per_s_10_worlds"] / reference
 
-    # short real trials: env steps per second with and without the updates
-    trial_rates = {}
-    for present in (["slow"], agents):
-        for learn in (False, True):
-            trial_rates[f"{len(present)}_robots{'_updates' if learn else ''}"] = _steps_per_s(
-                full, present, learn, steps
-            )
-    results["trial_steps_per_s"] = trial_rates
+    # short real trials: env steps per second with and without the updates, alone, on
+    # every core at once (as the joblib launcher runs trials), and one trial on two threads
+    results["trial_steps_per_s"] = trial_rates(list(overrides), steps, 1)
+    with ProcessPoolExecutor(cores, mp_context=multiprocessing.get_context("spawn")) as pool:
+        jobs = [pool.submit(trial_rates, list(overrides), steps, 1) for _ in range(cores)]
+        parallel = [job.result() for job in jobs]
+    results["trial_steps_per_s_all_cores"] = {
+        key: float(np.mean([p[key] for p in parallel])) for key in parallel[0]
+    }
+    two = trial_rates(list(overrides), steps, 2, ["3_robots_updates"])
+    torch.set_num_threads(int(full.threads))
+    results["launch"] = {
+        "1_process_x_2_threads_steps_per_s": two["3_robots_updates"],
+        f"{cores}_processes_x_1_thread_steps_per_s": sum(p["3_robots_updates"] for p in parallel),
+        "note": "three-robot training steps with updates per second, the whole machine",
+    }
     results["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    results.update(project(results, cores))
+    results.update(project(results, cores, list(overrides)))
     return results
 
 
-def _camera(cfg: Any, backend: str) -> dict[str, float]:
+def trial_rates(
+    overrides: list[str], steps: int, threads: int, keys: list[str] | None = None
+) -> dict[str, float]:
+    """Steps per second of short real trials (1 and 3 robots, with and without updates)
+    and one evaluation's ms per test-run step, on `threads` torch threads. Top-level:
+    worker processes run it too."""
+    torch.set_num_threads(threads)
+    cfg = compose(overrides)
+    agents = list(cfg.robots.agents)
+    rates = {}
+    for present in (["slow"], agents):
+        for learn in (False, True):
+            key = f"{len(present)}_robots{'_updates' if learn else ''}"
+            if keys is None or key in keys:
+                rates[key] = _steps_per_s(cfg, present, learn, steps)
+    if keys is None:
+        learners = {a: _agent(cfg, i) for i, a in enumerate(agents)}
+        evaluator = Evaluator(cfg, agents, int(cfg.train.eval_runs))
+        start = time.perf_counter()
+        rows, _ = evaluator.run(0, learners)
+        rates["eval_ms_per_test_step"] = (
+            1e3 * (time.perf_counter() - start) / max(sum(r["steps"] for r in rows), 1)
+        )
+        evaluator.close()
+    return rates
+
+
+def _camera(cfg: Any) -> dict[str, float]:
     """Images per second, alone and for 10 worlds at once, and one env step's cost."""
-    cfg = compose([f"camera={backend}"])
     agents = list(cfg.robots.agents)
     envs = [MultiRobotEnv(cfg, mode="train") for _ in range(int(cfg.train.eval_runs))]
     for j, env in enumerate(envs):
@@ -182,19 +240,23 @@ def _camera(cfg: Any, backend: str) -> dict[str, float]:
 
 
 def _steps_per_s(cfg: Any, present: list[str], learn: bool, steps: int) -> float:
+    """A stage's loop as the trial runs it: act, step, remember, update (together where
+    `agent.update_together` says so)."""
     env = MultiRobotEnv(cfg, mode="train", agents=present)
     obs, _ = env.reset(seed=0)
-    learners = {a: _agent(cfg, i) for i, a in enumerate(present)}
-    for learner in learners.values():
+    learners = [_agent(cfg, i) for i in range(len(present))]
+    for learner in learners:
         learner.learn_steps = int(cfg.agent.warmup)  # past the warm-up: ε-greedy and updates
+    group = together(cfg, learners)
     start = time.perf_counter()
     for _ in range(steps):
-        actions = {a: learners[a].act(obs[a], Mode.LEARNING) for a in present}
+        actions = {a: learners[i].act(obs[a], Mode.LEARNING) for i, a in enumerate(present)}
         nxt, rewards, _, _, infos = env.step(actions)
         if learn:
-            for a in present:
+            for i, a in enumerate(present):
                 hit = infos[a]["collision"] is not None
-                learners[a].observe(obs[a][0], actions[a], rewards[a], hit, hit)
+                learners[i].remember(obs[a][0], actions[a], rewards[a], hit, hit)
+            update_all(learners, group)
         obs = nxt
     env.close()
     return steps / (time.perf_counter() - start)
@@ -213,13 +275,13 @@ def trial_seconds(c: Any, rates: dict[str, float], test_step_s: float) -> float:
     return seconds + len(evaluation_steps(c)) * runs * steps * test_step_s
 
 
-def project(results: dict[str, Any], cores: int) -> dict[str, Any]:
+def project(results: dict[str, Any], cores: int, overrides: list[str]) -> dict[str, Any]:
     """The paper experiment's wall time from the measured rates and its real job list."""
     from mrbench.app import expand  # the jobs `mrbench run +experiment=curriculum` launches
 
-    rates = results["trial_steps_per_s"]
-    test_step_s = results["evaluation"]["ms_per_test_step"] / 1e3
-    jobs = [compose(job) for job in expand(["+experiment=curriculum"], multirun=False)]
+    rates = results["trial_steps_per_s_all_cores"]  # every core busy, as under joblib
+    test_step_s = rates["eval_ms_per_test_step"] / 1e3
+    jobs = [compose(j) for j in expand([*overrides, "+experiment=curriculum"], multirun=False)]
     per_job = [(str(c.curriculum.name), trial_seconds(c, rates, test_step_s)) for c in jobs]
     per_trial = dict(per_job)
     total = sum(s for _, s in per_job) / cores  # joblib: one trial per core
@@ -228,9 +290,9 @@ def project(results: dict[str, Any], cores: int) -> dict[str, Any]:
         "projected_full_experiment_s": total,
         "assumptions": (
             f"{len(jobs)} trials on {cores} processes of one thread (joblib), perfectly packed; "
-            f"every test run lasts the full {int(jobs[0].test.max_steps)} steps; update cost = "
-            "measured difference between short trials with and without updates; measured on "
-            "this machine now"
+            f"rates measured with {cores} short trials running at once; every test run lasts "
+            f"the full {int(jobs[0].test.max_steps)} steps; update cost = measured difference "
+            "between short trials with and without updates; measured on this machine now"
         ),
     }
 
@@ -241,14 +303,14 @@ def table(results: dict[str, Any]) -> str:
     info = results["cpu"]
     lines = [
         f"cpu: {info['model']} (AMX bf16: {info['amx_bf16']}, AVX-512 BF16: "
-        f"{info['avx512_bf16']}); default agent.precision={info['default_precision']}",
+        f"{info['avx512_bf16']}); agent.precision={info['precision']}, device={results['device']}",
         f"matmul peak per core: fp32 {results['matmul_peak_gflops_per_core']['fp32']:.0f} GFLOP/s, "
         f"bf16 {results['matmul_peak_gflops_per_core']['bf16']:.0f} GFLOP/s",
         f"DQN update ({results['update_gflop']:.2f} GFLOP):",
     ]
     for name, row in u.items():
         lines.append(
-            f"  {name:5s} {row['ms']:7.2f} ms  {row['gflops']:6.1f} GFLOP/s  "
+            f"  {name:15s} {row['ms']:7.2f} ms  {row['gflops']:6.1f} GFLOP/s  "
             f"{100 * row['of_peak']:5.1f} % of peak  ×{row['speedup_vs_fp32']:.2f} vs fp32"
         )
     g = results["greedy_forward_ms"]
@@ -264,8 +326,18 @@ def table(results: dict[str, Any]) -> str:
             f"10 worlds at once {c['images_per_s_10_worlds']:6.0f} images/s "
             f"(×{c['speedup_vs_pybullet_10_worlds']:.1f}); env step {c['ms_per_env_step']:.2f} ms"
         )
-    for name, rate in results["trial_steps_per_s"].items():
-        lines.append(f"trial steps/s {name:18s} {rate:7.1f}")
+    alone, busy = results["trial_steps_per_s"], results["trial_steps_per_s_all_cores"]
+    lines.append(f"short trials (one process alone / one of {results['cores']} at once):")
+    for name, rate in alone.items():
+        unit = "ms per test-run step" if name.startswith("eval") else "steps/s"
+        lines.append(f"  {name:22s} {rate:8.2f} / {busy[name]:8.2f} {unit}")
+    launch = results["launch"]
+    lines.append(
+        "three-robot training steps/s of the whole machine: "
+        + ", ".join(
+            f"{k.removesuffix('_steps_per_s')} {v:.1f}" for k, v in launch.items() if k != "note"
+        )
+    )
     lines.append(
         f"peak RSS (3 full replay memories, 10 test worlds): {results['peak_rss_mb']:.0f} MB"
     )

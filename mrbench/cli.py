@@ -146,6 +146,10 @@ def view(
 
 @app.command()
 def bench(
+    overrides: Annotated[
+        list[str] | None,
+        typer.Argument(help="Hydra overrides of the measured config, e.g. device=cuda"),
+    ] = None,
     json_out: Annotated[
         Path | None, typer.Option("--json", help="also write the results as JSON")
     ] = None,
@@ -157,7 +161,10 @@ def bench(
     from mrbench.bench import bench as run_bench
     from mrbench.bench import table
 
-    results = run_bench(steps)
+    try:
+        results = run_bench(steps, overrides or [])
+    except ConfigError as err:
+        raise fail(str(err)) from None
     typer.echo(table(results))
     if json_out is not None:
         json_out.parent.mkdir(parents=True, exist_ok=True)

@@ -137,6 +137,7 @@ class AgentCfg:
     replay_capacity: int = MISSING
     warmup: int = MISSING
     precision: str = MISSING
+    update_together: str = MISSING
     epsilon: EpsilonCfg = field(default_factory=EpsilonCfg)
     optimizer: OptimizerCfg = field(default_factory=OptimizerCfg)
     network: NetworkCfg = field(default_factory=NetworkCfg)
@@ -194,6 +195,7 @@ SCHEMAS: Final[dict[str, type]] = {
     "run": RunCfg,
 }
 DEVICES: Final = ("cpu", "cuda")
+TOGETHER: Final = ("auto", "true", "false")  # agent.update_together; auto: on CUDA only
 PRECISIONS: Final = ("fp32", "bf16")
 ARENA_KINDS: Final = ("ring", "oval")
 CAMERA_BACKENDS: Final = ("pybullet", "raycast")
@@ -269,12 +271,27 @@ def validate(cfg: DictConfig) -> DictConfig:
     _check_robots(cfg.robots)
     _check_reward(cfg.reward, len(cfg.robots.actions))
     _check_camera(cfg.camera)
+    if cfg.camera.backend == "raycast":  # its 2.5-D model: the camera below every top
+        top = min(float(cfg.robots.height), float(cfg.arena.wall_height))
+        _require(
+            cfg.camera.mount_height < top,
+            "camera.mount_height",
+            cfg.camera.mount_height,
+            f"< {top} (robots.height, arena.wall_height) with camera.backend=raycast; "
+            "camera=pybullet renders any mount",
+        )
     _check_test(cfg.test)
     _check_agent(cfg.agent)
     _check_train(cfg.train)
     if "run" in cfg:
         _check_run(cfg.run, int(cfg.train.window))
     _require(str(cfg.device).split(":")[0] in DEVICES, "device", cfg.device, f"one of {DEVICES}")
+    if str(cfg.device).startswith("cuda"):
+        import torch
+
+        _require(
+            torch.cuda.is_available(), "device", cfg.device, "cpu here (torch sees no CUDA device)"
+        )
     threads = cfg.get("threads", 1)
     _require(isinstance(threads, int) and threads >= 1, "threads", threads, "an integer >= 1")
     from mrbench.learn.curriculum import stages  # the stages resolve against the robots
@@ -388,6 +405,13 @@ def _check_agent(agent: Any) -> None:
     _require(agent.warmup >= 1, "agent.warmup", agent.warmup, "an integer >= 1")
     _require(
         agent.precision in PRECISIONS, "agent.precision", agent.precision, f"one of {PRECISIONS}"
+    )
+    agent.update_together = str(agent.update_together).lower()  # a YAML bool arrives "True"
+    _require(
+        agent.update_together in TOGETHER,
+        "agent.update_together",
+        agent.update_together,
+        f"one of {TOGETHER}",
     )
     eps = agent.epsilon
     for key in ("start", "end"):

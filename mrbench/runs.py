@@ -112,6 +112,8 @@ def to_tensors(obj: Any) -> Any:
     """numpy arrays → tagged tensors, so `torch.load(weights_only=True)` can read them."""
     if isinstance(obj, np.ndarray):
         return {"__ndarray__": torch.from_numpy(np.ascontiguousarray(obj))}
+    if isinstance(obj, torch.Tensor) and obj.untyped_storage().nbytes() > obj.nbytes:
+        return obj.clone()  # a learner of a group: save its slice, not the whole stack
     if isinstance(obj, dict):
         return {k: to_tensors(v) for k, v in obj.items()}
     if isinstance(obj, list | tuple):

@@ -21,6 +21,7 @@ from mrbench.env import MultiRobotEnv
 from mrbench.evaluate import Evaluator, Trace
 from mrbench.learn.curriculum import Stage, stages
 from mrbench.learn.dqn import DQNAgent, Mode
+from mrbench.learn.group import LearnerGroup, update_all
 from mrbench.metrics import Overtakes, Window
 
 
@@ -176,6 +177,7 @@ def _run_stage(trial: Trial, hook: Hook, resume: dict[str, Any] | None) -> None:
         trial.obs, trial.infos = resume["obs"], resume["infos"]
         trial.starts = dict(resume["starts"])
     window = Window(stage.present)
+    group = together(cfg, [learners[a] for a in stage.learning])
     hook.on_stage(trial)
     try:
         while trial.stage_step < stage.steps:
@@ -186,14 +188,14 @@ def _run_stage(trial: Trial, hook: Hook, resume: dict[str, Any] | None) -> None:
             next_obs, rewards, _, _, infos = trial.env.step(actions)
 
             # ALGO LOGIC: store (profit sharing at a collision) and update
-            losses: dict[str, float | None] = {}
             for a in stage.learning:
                 done = infos[a]["collision"] is not None  # terminal: no bootstrap
                 frame = obs[a][0]  # (H, W) uint8: the current image of the state acted in
-                losses[a] = learners[a].observe(
-                    frame, actions[a], rewards[a], done, trial.starts[a]
-                )
+                learners[a].remember(frame, actions[a], rewards[a], done, trial.starts[a])
                 trial.starts[a] = done
+            due = [a for a in stage.learning if learners[a].update_due]  # past the warm-up
+            losses: dict[str, float | None] = dict.fromkeys(stage.learning)
+            losses |= dict(zip(due, update_all([learners[a] for a in due], group), strict=True))
             trial.obs, trial.infos = next_obs, infos
             trial.stage_step += 1
             trial.env_step += 1
@@ -219,6 +221,13 @@ def _run_stage(trial: Trial, hook: Hook, resume: dict[str, Any] | None) -> None:
         trial.env.close()
         evaluator.close()
         trial.env, trial.overtakes = None, None
+
+
+def together(cfg: DictConfig, learners: list[DQNAgent]) -> LearnerGroup | None:
+    """`agent.update_together`: the stage's learners as one group (auto: on CUDA only)."""
+    mode = str(cfg.agent.update_together)
+    on = mode == "true" or (mode == "auto" and str(cfg.device).startswith("cuda"))
+    return LearnerGroup(learners) if on and len(learners) > 1 else None
 
 
 def _restore(trial: Trial, state: dict[str, Any]) -> dict[str, Any] | None:

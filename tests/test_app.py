@@ -11,6 +11,7 @@ import time
 from pathlib import Path
 
 import pytest
+import torch
 from rerun.chunk import RrdReader
 
 from mrbench.app import expand
@@ -167,12 +168,13 @@ def test_a_folder_of_another_config_is_refused(tmp_path: Path) -> None:
 
 
 def test_a_failing_trial_does_not_stop_the_sweep(tmp_path: Path) -> None:
-    result = mrbench(tmp_path, "-m", "device=cpu,cuda", *TINY)  # no CUDA here: it fails
+    # a 30 × 30 kernel does not fit a 27 × 48 image: that trial fails as it builds its network
+    result = mrbench(tmp_path, "-m", "agent.network.kernel=8,30", *TINY)
     assert result.returncode == 1
     lines = [line for line in result.stdout.splitlines() if "seed=0" in line]
-    assert any("device=cuda" in line and "failed" in line for line in lines)
-    assert any("device=cuda" not in line and "complete" in line for line in lines)
-    (failed,) = (tmp_path / "runs" / "t").glob("*device=cuda*/seed=0")
+    assert any("kernel=30" in line and "failed" in line for line in lines)
+    assert any("kernel=30" not in line and "complete" in line for line in lines)
+    (failed,) = (tmp_path / "runs" / "t").glob("*kernel=30*/seed=0")
     meta = TrialFolder(failed).meta()
     assert meta["status"] == "failed" and meta["error"]
 
@@ -189,6 +191,7 @@ def test_a_failing_trial_does_not_stop_the_sweep(tmp_path: Path) -> None:
         (["robots=equal", "curriculum=slow_first"], "unknown robot 'slow'"),
         (["-m", "seed=0,1", "agent.gamma=2"], "agent.gamma"),
         (["+experiment=paper"], "experiment: unknown option 'paper'"),
+        *([] if torch.cuda.is_available() else [(["device=cuda"], "device='cuda'")]),
     ],
 )
 def test_bad_input_is_one_line_exit_2_and_nothing_under_runs(

@@ -38,7 +38,8 @@ def test_bench_writes_every_key(tmp_path: Path) -> None:
     assert proc.returncode == 0, proc.stderr[-2000:]
     results = json.loads(out.read_text())
     assert set(results) >= KEYS
-    assert set(results["update"]) == {"fp32", "bf16"}
+    assert set(results["update"]) == {"fp32", "bf16", "fp32_together_3"}
+    assert set(results["camera"]) == {"pybullet", "raycast"}
     assert results["update_gflop"] == pytest.approx(1.312, abs=0.01)  # batch 32: fwd + bwd + target
     assert "projected_full_experiment_s" in proc.stdout
 
@@ -56,3 +57,19 @@ def test_bf16_updates_keep_fp32_weights() -> None:
 def test_an_unknown_precision_is_refused() -> None:
     with pytest.raises(ConfigError, match=r"agent\.precision"):
         compose(["agent.precision=fp16"])
+
+
+def test_a_bad_override_or_an_absent_gpu_is_a_clear_error() -> None:
+    import torch
+
+    for override, key in [("agent.precision=fp8", "agent.precision"), ("device=cuda", "device")]:
+        if override == "device=cuda" and torch.cuda.is_available():
+            continue
+        proc = subprocess.run(
+            [sys.executable, "-m", "mrbench.cli", "bench", override],
+            capture_output=True,
+            text=True,
+            check=False,
+        )
+        assert proc.returncode == 2, proc.stderr[-2000:]
+        assert key in proc.stderr and "Traceback" not in proc.stderr

@@ -93,3 +93,11 @@ def test_a_lone_robot_sees_no_robot_and_absent_robots_are_nan() -> None:
     np.testing.assert_array_equal(absent, alone)
     assert not np.any(alone == 127)
     assert others_of(poses).shape == (2, 1, 2) and others_of(poses[:1]).shape == (1, 0, 2)
+
+
+def test_a_camera_above_the_tops_is_refused_for_raycast_only() -> None:
+    from mrbench.config import ConfigError
+
+    with pytest.raises(ConfigError, match=r"camera\.mount_height.*camera=pybullet"):
+        compose(["camera.mount_height=0.5"])
+    assert compose(["camera=pybullet", "camera.mount_height=0.5"]).camera.mount_height == 0.5

@@ -3,7 +3,13 @@ gamma: 0.95               # SPEC §2
 target_update: 100        # C, in updates (eq. 2); SPEC §2: learned the lone slow robot faster than 500
 batch_size: 32            # §4.1
 replay_capacity: 100000   # §4.1
-precision: fp32           # bf16: autocast matmuls, fp32 weights (faster; not yet shown to learn as well)
+# bf16: convolutions under bf16 autocast, fp32 head and master weights; 1.5-2x faster
+# updates, but measured to learn worse: slow robot alone, 10,000 steps, mean test-run steps
+# over the evaluations from step 5,000 on (evaluations >= 400 of 11), seeds 0/1/2:
+# fp32 138 (1), 280 (4), 384 (7); bf16 75 (0), 82 (0), 362 (7).
+# Curves: reports/dev/precision_slow_alone.png. So fp32 stays the default.
+precision: fp32
+update_together: auto     # one batched update of all learning robots (mrbench/learn/group.py): auto = on CUDA
 warmup: 500               # §4.1: a robot's first learning steps only collect experience
 epsilon:                  # §4.1: linear, per robot, counted from the step it starts learning
   start: 0.1
@@ -14,7 +20,7 @@ optimizer:                # RMSpropGraves (Graves 2013, as in Chainer); SPEC §2
   alpha: 0.95
   momentum: 0.0
   # Inside the square root. SPEC §2 had 0.01; measured here on the slow robot alone, 10,000
-  # steps, mean test-run steps over the evaluations from step 5,000 on (evaluations with a
+  # steps (pybullet camera), mean test-run steps over the evaluations from step 5,000 on (evaluations with a
   # mean >= 400 of 11): eps 0.01: seed 0 159 (1), seed 1 75 (0), seed 2 124 (0);
   # eps 1e-4 (Graves 2013's value, Chainer's default): seed 0 307 (5), seed 1 318 (4),
   # seed 2 357 (7). Curves: reports/dev/slow_alone.png.

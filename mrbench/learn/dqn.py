@@ -80,17 +80,28 @@ class DQNAgent:
     ) -> float | None:
         """Store one learning step's transition, then update once past the warm-up.
 
+        Returns the update's loss, or None during the warm-up.
+        """
+        self.remember(frame, action, reward, done, start)
+        return self.update() if self.update_due else None
+
+    def remember(
+        self, frame: np.ndarray, action: int, reward: float, done: bool, start: bool
+    ) -> None:
+        """Store one learning step's transition (the first half of `observe`).
+
         `frame` (H, W) uint8 is the current image of the state the action was taken in;
-        `done` marks a collision (terminal, eq. 4 shares its reward backwards). Returns the
-        update's loss, or None during the warm-up.
+        `done` marks a collision (terminal, eq. 4 shares its reward backwards).
         """
         self.replay.add(frame, action, reward, done, start)
         if done:
             self.replay.share_profit(reward, self.ps_k, self.ps_beta)
         self.learn_steps += 1
-        if self.learn_steps <= self.cfg.warmup:
-            return None
-        return self.update()
+
+    @property
+    def update_due(self) -> bool:
+        """Past the warm-up, every learning step updates once."""
+        return self.learn_steps > self.cfg.warmup
 
     def update(self) -> float:
         """One minibatch step on the Huber loss of eq. 2–3; refresh the target every C."""
@@ -104,10 +115,14 @@ class DQNAgent:
         self.optimizer.zero_grad(set_to_none=True)
         loss.backward()
         self.optimizer.step()
+        self.count_update()
+        return float(loss.detach())
+
+    def count_update(self) -> None:
+        """One more update; refresh the target network every C (eq. 2)."""
         self.updates += 1
         if self.updates % self.cfg.target_update == 0:
             self.target.load_state_dict(self.q.state_dict())
-        return float(loss.detach())
 
     # --- checkpoints ---------------------------------------------------------------------
 

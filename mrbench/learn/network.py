@@ -40,11 +40,13 @@ class QNetwork(nn.Module):
             nn.Linear(flat, int(cfg.hidden)), nn.ReLU(), nn.Linear(int(cfg.hidden), n_actions)
         )
         # Channels-last convolutions: measured 30.4 → 15.6 ms per update on one core (bench).
+        self.channels_last = True  # off under torch.func.vmap, which cannot reorder memory
         self.to(memory_format=torch.channels_last)
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
         x = obs.float() if obs.dtype != torch.uint8 else obs.float().div_(255.0)
-        x = x.contiguous(memory_format=torch.channels_last)
+        if self.channels_last:
+            x = x.contiguous(memory_format=torch.channels_last)
         with torch.autocast(x.device.type, dtype=torch.bfloat16, enabled=self.bf16):
             features = self.features(x)  # (N, 192), bf16 under autocast
         return self.head(features.float())

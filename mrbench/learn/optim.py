@@ -34,10 +34,7 @@ class RMSpropGraves(Optimizer):
             with torch.enable_grad():
                 loss = closure()
         for group in self.param_groups:
-            lr, alpha, momentum, eps = group["lr"], group["alpha"], group["momentum"], group["eps"]
             params = [p for p in group["params"] if p.grad is not None]
-            if not params:
-                continue
             for param in params:
                 if not self.state[param]:
                     self.state[param].update(
@@ -45,18 +42,36 @@ class RMSpropGraves(Optimizer):
                         g=torch.zeros_like(param),
                         delta=torch.zeros_like(param),
                     )
-            grads = [p.grad for p in params]
             n, g, delta = ([self.state[p][k] for p in params] for k in ("n", "g", "delta"))
-            # one fused call per operation over all tensors: the update's many small tensors
-            # made the per-tensor loop ≈ 0.8 ms of every DQN update
-            torch._foreach_mul_(n, alpha)
-            torch._foreach_addcmul_(n, grads, grads, value=1 - alpha)
-            torch._foreach_mul_(g, alpha)
-            torch._foreach_add_(g, grads, alpha=1 - alpha)
-            denom = torch._foreach_addcmul(n, g, g, value=-1)
-            torch._foreach_add_(denom, eps)
-            torch._foreach_sqrt_(denom)
-            torch._foreach_mul_(delta, momentum)
-            torch._foreach_addcdiv_(delta, grads, denom, value=-lr)
-            torch._foreach_add_(params, delta)
+            hyper = {k: group[k] for k in ("lr", "alpha", "momentum", "eps")}
+            rmsprop_graves_(params, [p.grad for p in params], n, g, delta, **hyper)
         return loss
+
+
+@torch.no_grad()
+def rmsprop_graves_(
+    params: list[torch.Tensor],
+    grads: list[torch.Tensor],
+    n: list[torch.Tensor],
+    g: list[torch.Tensor],
+    delta: list[torch.Tensor],
+    *,
+    lr: float,
+    alpha: float,
+    momentum: float,
+    eps: float,
+) -> None:
+    """The update in place on lists of tensors (one fused call per operation): the
+    optimizer's step, and the batched update of several robots' stacked parameters."""
+    if not params:
+        return
+    torch._foreach_mul_(n, alpha)
+    torch._foreach_addcmul_(n, grads, grads, value=1 - alpha)
+    torch._foreach_mul_(g, alpha)
+    torch._foreach_add_(g, grads, alpha=1 - alpha)
+    denom = torch._foreach_addcmul(n, g, g, value=-1)
+    torch._foreach_add_(denom, eps)
+    torch._foreach_sqrt_(denom)
+    torch._foreach_mul_(delta, momentum)
+    torch._foreach_addcdiv_(delta, grads, denom, value=-lr)
+    torch._foreach_add_(params, delta)

@@ -13,10 +13,13 @@ ray's view axis (its direction d has d·forward = 1, so t is also the view depth
 The outer wall is convex, so it hides nothing inside it; only the island can. Rays sample
 pixel column u at x = u and image row v (0 at the top) at y = H − 1 − v from the bottom,
 where pybullet's tiny renderer samples (not at pixel centres; measured: these offsets give
-99.97 % agreement, half a pixel off gives < 97 %), which `tests/test_raycast.py` checks.
+99.97 % agreement on the ring, one row off gives 96.8 %), which `tests/test_raycast.py`
+checks. The model needs the camera below the robots' and the walls' tops (the config check
+refuses others: `camera=pybullet` renders any mount).
 
 float32 torch on one thread: its elementwise ops are ≈ 2× numpy's at these sizes, and a
-pixel costs ≈ 80 of them, whatever the number of images in the call.
+pixel costs ≈ 60 of them; a call's fixed cost (≈ 0.25 ms) is why the evaluation renders
+its 10 worlds in one call.
 """
 
 from __future__ import annotations
@@ -116,27 +119,24 @@ class RaycastCamera:
         ox, oy = cos * rx + sin * ry, cos * ry - sin * rx
         cc = ox**2 + oy**2 - self.circle_radii(k) ** 2  # > 0: the eye is outside
         hx, hy = self.island_box
-        table = np.concatenate(
-            [cos, sin, ex, ey, -hx - ex, hx - ex, -hy - ey, hy - ey, ox, oy, cc], axis=1
-        )
+        table = np.concatenate([cos, sin, ex, ey, -hx - ex, hx - ex, -hy - ey, hy - ey], axis=1)
         table = torch.from_numpy(table.astype(np.float32))
-        col = [table[:, j : j + 1] for j in range(table.shape[1])]  # (M, 1) views
-        c, s, ex_t, ey_t, x1, x2, y1, y2 = col[:8]
-        n = k + len(self.island_discs)
-        circles = list(zip(col[8 : 8 + n], col[8 + n : 8 + 2 * n], col[8 + 2 * n :], strict=True))
+        c, s, ex_t, ey_t, x1, x2, y1, y2 = (table[:, j : j + 1] for j in range(8))  # (M, 1)
+        # every circle at once: (M, K + I, P)
+        ox_t, oy_t, cc_t = (torch.from_numpy(v.astype(np.float32))[..., None] for v in (ox, oy, cc))
 
-        t_robot = torch.full((m, len(self.dx)), MISS)  # (M, P) nearest robot side
-        for j, (cx, cy, cr) in enumerate(circles[:k]):
-            t = self._circle_entry(cx, cy, cr)
-            t_robot = t if j == 0 else torch.minimum(t_robot, t)
+        t_circles = self._circle_entry(ox_t, oy_t, cc_t)
+        # (M, P) the nearest robot side
+        t_robot = t_circles[:, :k].amin(dim=1) if k else torch.full((m, len(self.dx)), MISS)
         dx = (c * self.dx).addcmul_(s, self.dy, value=-1)  # (M, P) world-frame directions
         dy = (s * self.dx).addcmul_(c, self.dy)
         t_island = _box_entry(dx, dy, x1, x2, y1, y2) if hx > 0 else torch.full_like(dx, MISS)
-        for cx, cy, cr in circles[k:]:
-            t_island = torch.minimum(t_island, self._circle_entry(cx, cy, cr))
+        if len(self.island_discs):
+            t_island = torch.minimum(t_island, t_circles[:, k:].amin(dim=1))
         fx = (c * self.fx).addcmul_(s, self.fy, value=-1).add_(ex_t)  # (M, P) floor points
         fy = (s * self.fx).addcmul_(c, self.fy).add_(ey_t)
-        # road: the floor point is on the road and comes before any robot and the island
+        # road: the floor point is inside the outer wall and comes before any robot and the
+        # island (which also keeps it off the island: a point inside lies past its entry)
         first = torch.minimum(t_robot, t_island).sub_(self.t_floor)  # > 0: the floor first
         road = torch.minimum(self._road_margin(fx, fy), first).numpy() > 0  # NaN: never
         robot = (t_robot < torch.minimum(t_island, self.t_robot_limit)).numpy()
@@ -158,15 +158,13 @@ class RaycastCamera:
         return np.array([self.radius] * robots + island)
 
     def _road_margin(self, x: Tensor, y: Tensor) -> Tensor:
-        """> 0 where floor points lie between the outer wall and the island. (M, P)."""
-        (ax, ay), (bx, by) = self.arena.outer, self.arena.island
+        """> 0 where floor points lie inside the outer wall. (M, P)."""
+        ax, ay = self.arena.outer
         x, y = x.abs_(), y.abs_()
         if self.arena.kind == "ring":
-            inside = torch.minimum(ax - x, ay - y)
-            outside = torch.maximum(x - bx, y - by)
-            return torch.minimum(inside, outside)
+            return torch.minimum(x.neg_().add_(ax), y.neg_().add_(ay))
         d = torch.hypot((x - (ax - ay)).clamp_(min=0), y)  # distance to the stadiums' spine
-        return torch.minimum(ay - d, d - by)
+        return d.neg_().add_(ay)
 
 
 def others_of(poses: np.ndarray) -> np.ndarray:
