@@ -147,10 +147,14 @@ class RaycastCamera:
         return image.reshape(m, self.height, self.width)
 
     def _circle_entry(self, ox: Tensor, oy: Tensor, cc: Tensor) -> Tensor:
-        """Where each ray meets an upright circle (camera frame), ≥ MISS if it does not or
-        only before the near plane (pybullet clips that, and a circle behind)."""
-        t = _circle_entry(ox, oy, self.dx, self.dy, self.neg_inv_dd, self.dd, cc)
-        return t.add_(t.neg().add_(self.near).clamp_(min=0), alpha=MISS_SCALE)
+        """Near root of |o + t d|² = r² for circles at o (camera frame, …, 1) with cc =
+        |o|² − r² > 0 (the eye is outside) → (…, P); ≥ MISS where the ray misses or meets
+        the circle only before the near plane (pybullet clips that; a circle behind too)."""
+        half_b = (ox * self.dx).addcmul_(oy, self.dy)  # o · d
+        disc = half_b.square().addcmul_(self.dd, cc, value=-1)
+        t = disc.clamp(min=1e-30).sqrt_().add_(half_b).mul_(self.neg_inv_dd)  # sqrt(0) is slow
+        bad = torch.minimum(disc, t - self.near).clamp_(max=0)  # < 0: a miss, or too near
+        return t.sub_(bad, alpha=MISS_SCALE)
 
     def circle_radii(self, robots: int) -> np.ndarray:
         """Radii of `robots` robots and then of the island's discs. (K + I,)."""
@@ -162,9 +166,9 @@ class RaycastCamera:
         ax, ay = self.arena.outer
         x, y = x.abs_(), y.abs_()
         if self.arena.kind == "ring":
-            return torch.minimum(x.neg_().add_(ax), y.neg_().add_(ay))
+            return torch.minimum(torch.rsub(x, ax), torch.rsub(y, ay))
         d = torch.hypot((x - (ax - ay)).clamp_(min=0), y)  # distance to the stadiums' spine
-        return d.neg_().add_(ay)
+        return torch.rsub(d, ay)
 
 
 def others_of(poses: np.ndarray) -> np.ndarray:
@@ -183,14 +187,3 @@ def _box_entry(dx: Tensor, dy: Tensor, x1: Tensor, x2: Tensor, y1: Tensor, y2: T
     far = torch.minimum(torch.maximum(tx1, tx2), torch.maximum(ty1, ty2))
     miss = (near - far).clamp_(min=0).sub_(far.clamp_(max=0))  # > 0 for a miss
     return near.add_(miss, alpha=MISS_SCALE)
-
-
-def _circle_entry(
-    ox: Tensor, oy: Tensor, dx: Tensor, dy: Tensor, neg_inv_dd: Tensor, dd: Tensor, cc: Tensor
-) -> Tensor:
-    """Near root of |o + t d|² = r² (cc = |o|² − r² > 0: the eye is outside). (M, P), ≥ MISS
-    for a miss (negative discriminant); ≤ 0 for a circle behind."""
-    half_b = (ox * dx).addcmul_(oy, dy)  # (M, P) o · d
-    disc = half_b.square().addcmul_(dd, cc, value=-1)
-    t = disc.clamp(min=1e-30).sqrt_().add_(half_b).mul_(neg_inv_dd)  # sqrt(0) is slow
-    return t.sub_(disc.clamp_(max=0), alpha=MISS_SCALE)  # a miss: + MISS_SCALE · |disc|
