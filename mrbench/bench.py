@@ -1,9 +1,10 @@
 """`mrbench bench`: what the paper experiment costs on this machine, measured on the real code.
 
 Every number comes from the modules a trial uses (the Q-network, the learner's update, the
-evaluator, the world's camera), timed in this process with one torch thread, as each trial
-runs under the joblib launcher. The projection multiplies the measured rates by the
-experiment's real step, update and evaluation counts.
+evaluator, the world's camera), timed with `threads` (1) torch threads per process, as each
+trial runs under the joblib launcher, alone and with every core running one. The
+projection multiplies the all-cores rates by the experiment's real step, update and
+evaluation counts.
 """
 
 from __future__ import annotations
@@ -70,10 +71,13 @@ def cpu(cfg: Any) -> dict[str, Any]:
     }
 
 
-def matmul_peak(dtype: torch.dtype, n: int = 1024) -> float:
-    """GFLOP/s of one n×n matmul on one thread."""
-    a, b = torch.randn(n, n, dtype=dtype), torch.randn(n, n, dtype=dtype)
-    return 2 * n**3 / _time(lambda: a @ b, 5) / 1e9
+def matmul_peak(
+    dtype: torch.dtype, device: str = "cpu", sync: Callable[[], Any] | None = None
+) -> float:
+    """GFLOP/s of an n×n matmul on the device (n = 1024 on a CPU thread, 8192 on a GPU)."""
+    n = 1024 if device == "cpu" else 8192
+    a, b = (torch.randn(n, n, dtype=dtype, device=device) for _ in range(2))
+    return 2 * n**3 / _time(lambda: a @ b, 5, sync=sync) / 1e9
 
 
 def _agent(cfg: Any, seed: int = 0) -> DQNAgent:
@@ -120,7 +124,7 @@ def bench(steps: int = 150, overrides: list[str] | tuple[str, ...] = ()) -> dict
         "overrides": list(overrides),
         "cpu": cpu(full),
     }
-    peak32, peak16 = matmul_peak(torch.float32), matmul_peak(torch.bfloat16)
+    peak32, peak16 = (matmul_peak(t, device, sync) for t in (torch.float32, torch.bfloat16))
     results["matmul_peak_gflops_per_core"] = {"fp32": peak32, "bf16": peak16}
 
     # the DQN update: each precision, and three robots' updates together (per robot)
@@ -180,10 +184,10 @@ def bench(steps: int = 150, overrides: list[str] | tuple[str, ...] = ()) -> dict
     results["trial_steps_per_s_all_cores"] = {
         key: float(np.mean([p[key] for p in parallel])) for key in parallel[0]
     }
-    two = trial_rates(list(overrides), steps, 2, ["3_robots_updates"])
+    one = trial_rates(list(overrides), steps, cores, ["3_robots_updates"])
     torch.set_num_threads(int(full.threads))
     results["launch"] = {
-        "1_process_x_2_threads_steps_per_s": two["3_robots_updates"],
+        f"1_process_x_{cores}_threads_steps_per_s": one["3_robots_updates"],
         f"{cores}_processes_x_1_thread_steps_per_s": sum(p["3_robots_updates"] for p in parallel),
         "note": "three-robot training steps with updates per second, the whole machine",
     }

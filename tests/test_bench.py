@@ -73,3 +73,29 @@ def test_a_bad_override_or_an_absent_gpu_is_a_clear_error() -> None:
         )
         assert proc.returncode == 2, proc.stderr[-2000:]
         assert key in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_bf16_is_the_online_networks_update_only() -> None:
+    """agent.precision=bf16: acting and TD targets stay fp32 (all-bf16 learned worse)."""
+    import torch
+    import torch.nn.functional as F
+
+    cfg = compose(["agent.precision=bf16", "agent.replay_capacity=100", "agent.batch_size=8"])
+    agent = DQNAgent(cfg.agent, cfg.reward.profit_sharing, (2, 27, 48), 5, np.random.default_rng(0))
+    rng = np.random.default_rng(1)
+    for t in range(20):
+        agent.replay.add(rng.integers(0, 256, (27, 48), dtype=np.uint8), t % 5, 1.0, False, t == 0)
+    obs = rng.integers(0, 256, (4, 2, 27, 48), dtype=np.uint8)
+    with torch.no_grad():
+        fp32 = agent.q(torch.from_numpy(obs)).argmax(dim=1).numpy()
+    np.testing.assert_array_equal(agent.greedy(obs), fp32)
+    state = agent.rng.bit_generator.state
+    b = agent.replay.sample(8, agent.rng)
+    agent.rng.bit_generator.state = state  # update() draws the same batch
+    with torch.no_grad():
+        q = agent.q(b.obs, bf16=True).gather(1, b.actions[:, None]).squeeze(1)
+        y = b.rewards + cfg.agent.gamma * (1 - b.dones) * agent.target(b.next_obs).max(1).values
+        expected = float(F.smooth_l1_loss(q, y))
+        all_bf16 = agent.target(b.next_obs, bf16=True).max(1).values
+    assert agent.update() == pytest.approx(expected, rel=1e-6)
+    assert not torch.equal(all_bf16, agent.target(b.next_obs).max(1).values)  # it would differ

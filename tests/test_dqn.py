@@ -70,7 +70,7 @@ def test_a_collision_is_terminal_no_bootstrap() -> None:
     batch = agent.replay.sample(4, agent.rng)
     agent.rng.bit_generator.state = state  # update() draws the same batch
     with torch.no_grad():
-        q = agent.q(batch.obs).gather(1, batch.actions[:, None]).squeeze(1)
+        q = agent.q(batch.obs, bf16=agent.bf16).gather(1, batch.actions[:, None]).squeeze(1)
     expected = F.smooth_l1_loss(q, batch.rewards)
     assert agent.update() == pytest.approx(float(expected), rel=1e-6)
 

@@ -12,7 +12,14 @@ from mrbench.learn.dqn import DQNAgent
 from mrbench.learn.group import LearnerGroup, update_all
 from tests.test_trial import TINY
 
-SMALL = ["agent.replay_capacity=200", "agent.batch_size=4", "agent.warmup=10"]
+# fp32: the exact reference, so together and one by one agree to rounding (bf16 convolutions
+# under vmap round differently, ≈ 1e-4)
+SMALL = [
+    "agent.replay_capacity=200",
+    "agent.batch_size=4",
+    "agent.warmup=10",
+    "agent.precision=fp32",
+]
 NO_GPU = not torch.cuda.is_available()
 DEVICES = ["cpu", pytest.param("cuda", marks=pytest.mark.skipif(NO_GPU, reason="no CUDA"))]
 
@@ -53,6 +60,15 @@ def test_together_equals_one_by_one(device: str) -> None:
             torch.testing.assert_close(state_b["state"][i]["n"], s["n"], rtol=1e-4, atol=1e-9)
 
 
+def test_bf16_together_is_one_by_one_up_to_bf16_rounding() -> None:
+    apart, together = _learners("agent.precision=bf16"), _learners("agent.precision=bf16")
+    group = LearnerGroup(together)
+    assert group.bf16  # the group runs the online network's update in bf16 too
+    for _ in range(3):
+        expected = [a.update() for a in apart]
+        np.testing.assert_allclose(update_all(together, group), expected, rtol=1e-2)
+
+
 def test_a_group_needs_the_same_learners_and_two_of_them() -> None:
     learners = _learners()
     group = LearnerGroup(learners[:2])
@@ -64,8 +80,9 @@ def test_a_group_needs_the_same_learners_and_two_of_them() -> None:
 
 
 def test_a_trial_can_update_together_on_the_cpu() -> None:
-    together = trial.run(compose([*TINY, "agent.update_together=true"]))
-    apart = trial.run(compose([*TINY, "agent.update_together=false"]))
+    fp32 = "agent.precision=fp32"
+    together = trial.run(compose([*TINY, fp32, "agent.update_together=true"]))
+    apart = trial.run(compose([*TINY, fp32, "agent.update_together=false"]))
     assert all(learner.updates == 40 - 10 for learner in together.learners.values())
     losses = together.train.filter(like="loss_")
     assert list(losses.columns) == ["loss_slow", "loss_fast_1", "loss_fast_2"]

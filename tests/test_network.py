@@ -37,11 +37,9 @@ def test_uint8_input_is_scaled_to_unit_range(cfg: DictConfig) -> None:
 
 def test_bf16_runs_the_convolutions_in_bf16_and_the_head_in_fp32(cfg: DictConfig) -> None:
     torch.manual_seed(0)
-    fp32 = QNetwork((2, 27, 48), 5, cfg.agent.network)
-    bf16 = QNetwork((2, 27, 48), 5, cfg.agent.network, "bf16")
-    bf16.load_state_dict(fp32.state_dict())
+    net = QNetwork((2, 27, 48), 5, cfg.agent.network)
     raw = torch.randint(0, 256, (16, 2, 27, 48), dtype=torch.uint8)
-    q32, q16 = fp32(raw), bf16(raw)
+    q32, q16 = net(raw), net(raw, bf16=True)
     assert q16.dtype == torch.float32
     assert not torch.equal(q16, q32)  # the convolutions really ran in bf16
     assert torch.allclose(q16, q32, atol=0.02 * q32.abs().max().item())  # bf16: ~3 digits

@@ -3,12 +3,14 @@ gamma: 0.95               # SPEC §2
 target_update: 100        # C, in updates (eq. 2); SPEC §2: learned the lone slow robot faster than 500
 batch_size: 32            # §4.1
 replay_capacity: 100000   # §4.1
-# bf16: convolutions under bf16 autocast, fp32 head and master weights; 1.5-2x faster
-# updates, but measured to learn worse: slow robot alone, 10,000 steps, mean test-run steps
-# over the evaluations from step 5,000 on (evaluations >= 400 of 11), seeds 0/1/2:
-# fp32 138 (1), 280 (4), 384 (7); bf16 75 (0), 82 (0), 362 (7).
-# Curves: reports/dev/precision_slow_alone.png. So fp32 stays the default.
-precision: fp32
+# bf16 (default): the update's forward and backward of the online network run their
+# convolutions under bf16 autocast (fp32 head, loss and master weights); acting and the
+# target network's TD targets stay fp32. Measured, slow robot alone, 10,000 steps, mean
+# test-run steps over the evaluations from step 5,000 on (evaluations >= 400 of 11), seeds
+# 0/1/2: fp32 138 (1), 280 (4), 384 (7); this bf16 130 (1), 361 (6), 350 (5): as well.
+# All-bf16 (acting and targets too) learned worse: 75 (0), 82 (0), 362 (7).
+# Curves: reports/dev/precision_slow_alone.png. fp32: the exact reference.
+precision: bf16
 update_together: auto     # one batched update of all learning robots (mrbench/learn/group.py): auto = on CUDA
 warmup: 500               # §4.1: a robot's first learning steps only collect experience
 epsilon:                  # §4.1: linear, per robot, counted from the step it starts learning

@@ -39,8 +39,10 @@ class DQNAgent:
     ) -> None:
         self.cfg, self.n_actions, self.rng = cfg, n_actions, rng
         self.device = torch.device(device)
-        precision = str(cfg.precision)
-        self.q = QNetwork(obs_shape, n_actions, cfg.network, precision).to(self.device)
+        # agent.precision=bf16: the update's forward and backward of the online network in
+        # bf16; acting and TD targets stay fp32 (bf16 there was measured to learn worse)
+        self.bf16 = str(cfg.precision) == "bf16"
+        self.q = QNetwork(obs_shape, n_actions, cfg.network).to(self.device)
         self.target = copy.deepcopy(self.q).requires_grad_(False)
         self.optimizer = RMSpropGraves(self.q.parameters(), **cfg.optimizer)
         self.replay = ReplayMemory(int(cfg.replay_capacity), obs_shape[1:])
@@ -107,7 +109,7 @@ class DQNAgent:
         """One minibatch step on the Huber loss of eq. 2–3; refresh the target every C."""
         batch = self.replay.sample(int(self.cfg.batch_size), self.rng)
         obs, actions, rewards, next_obs, dones = (t.to(self.device) for t in batch)
-        q = self.q(obs).gather(1, actions[:, None]).squeeze(1)  # (B,) float32
+        q = self.q(obs, bf16=self.bf16).gather(1, actions[:, None]).squeeze(1)  # (B,) float32
         with torch.no_grad():
             best = self.target(next_obs).max(dim=1).values
             y = rewards + self.cfg.gamma * (1.0 - dones) * best

@@ -68,13 +68,14 @@ class LearnerGroup:
         group = first.optimizer.param_groups[0]
         self.hyper = {k: float(group[k]) for k in ("lr", "alpha", "momentum", "eps")}
         self.gamma = float(first.cfg.gamma)
+        self.bf16 = first.bf16
         self.batch_size = int(first.cfg.batch_size)
 
-    def _q(self, params: dict[str, Tensor], obs: Tensor) -> Tensor:
-        return functional_call(self.base, params, (obs,))
+    def _q(self, params: dict[str, Tensor], obs: Tensor, bf16: bool = False) -> Tensor:
+        return functional_call(self.base, params, (obs,), {"bf16": bf16})
 
     def _loss(self, params: dict[str, Tensor], obs: Tensor, actions: Tensor, y: Tensor) -> Tensor:
-        q = self._q(params, obs).gather(1, actions[:, None]).squeeze(1)
+        q = self._q(params, obs, self.bf16).gather(1, actions[:, None]).squeeze(1)
         return F.smooth_l1_loss(q, y)  # eq. 3
 
     def update(self) -> list[float]:

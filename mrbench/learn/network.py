@@ -13,17 +13,12 @@ class QNetwork(nn.Module):
 
     conv 32@8×8 stride 1 → pool 2 → conv 32@8×8 → pool 2 → 192 → FC 256 → A, ReLU after
     each hidden stage (SPEC §2). Max-pool and ReLU commute, so pooling first is exact.
-    `precision="bf16"` runs the convolutions (≈ all the FLOPs) under bf16 autocast and the
-    small fully connected head in fp32, so Q-values and TD targets keep fp32 resolution.
+    `forward(obs, bf16=True)` runs the convolutions (≈ all the FLOPs) under bf16 autocast and
+    the small fully connected head in fp32.
     """
 
-    def __init__(
-        self, in_shape: tuple[int, int, int], n_actions: int, cfg: Any, precision: str = "fp32"
-    ) -> None:
+    def __init__(self, in_shape: tuple[int, int, int], n_actions: int, cfg: Any) -> None:
         super().__init__()
-        if precision not in ("fp32", "bf16"):
-            raise ValueError(f"agent.precision={precision!r} is not allowed: one of fp32, bf16")
-        self.bf16 = precision == "bf16"
         c, f, k, pool = in_shape[0], int(cfg.filters), int(cfg.kernel), int(cfg.pool)
         self.features = nn.Sequential(
             nn.Conv2d(c, f, k),
@@ -43,10 +38,10 @@ class QNetwork(nn.Module):
         self.channels_last = True  # off under torch.func.vmap, which cannot reorder memory
         self.to(memory_format=torch.channels_last)
 
-    def forward(self, obs: torch.Tensor) -> torch.Tensor:
+    def forward(self, obs: torch.Tensor, bf16: bool = False) -> torch.Tensor:
         x = obs.float() if obs.dtype != torch.uint8 else obs.float().div_(255.0)
         if self.channels_last:
             x = x.contiguous(memory_format=torch.channels_last)
-        with torch.autocast(x.device.type, dtype=torch.bfloat16, enabled=self.bf16):
+        with torch.autocast(x.device.type, dtype=torch.bfloat16, enabled=bf16):
             features = self.features(x)  # (N, 192), bf16 under autocast
         return self.head(features.float())

@@ -2,8 +2,10 @@
 
 Each world owns its own DIRECT client, so many worlds run side by side in one process
 with no shared pybullet state. Poses are planar (x, y, yaw); pybullet is used for what it
-is good at here: ray tests (distance sensors) and rendering (camera). Collisions are exact
-disc-versus-geometry tests on the arena (SPEC §2), independent of the renderer.
+is good at here: ray tests (distance sensors) and the reference camera (`camera=pybullet`;
+the default `camera=raycast` renders the same images without it, many worlds at once).
+Collisions are exact disc-versus-geometry tests on the arena (SPEC §2), independent of the
+renderer.
 """
 
 from __future__ import annotations
