@@ -7,8 +7,8 @@ views of its slice (so acting, target refreshes and checkpoints see every change
 `torch.func.vmap` computes every robot's loss and gradient at once. Each learner still
 draws its own minibatch from its own replay memory with its own generator, so the result
 is the separate updates' result up to floating-point rounding. On the CPU it does not pay
-(measured on 2 cores: 164 ms for three robots' gradients under vmap against 63 ms one by
-one), so `auto` turns it on for CUDA only.
+(`mrbench bench`, fp32, one core: 36 ms per robot together against 22 ms one by one: vmap
+turns the convolutions into grouped ones), so `auto` turns it on for CUDA only.
 """
 
 from __future__ import annotations
