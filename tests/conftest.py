@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 
 import numpy as np
 import pytest
@@ -21,9 +21,9 @@ def cfg() -> DictConfig:
     return compose(NOISE_OFF)
 
 
-@pytest.fixture
-def world_at(cfg: DictConfig) -> Iterator:
-    """Build a world of the named agents placed at the given poses; closed after the test."""
+def world_builder(cfg: DictConfig) -> tuple[Callable[..., World], list[World]]:
+    """A function that builds worlds of `cfg` placed at given poses, and the list of them
+    (for closing)."""
     made: list[World] = []
 
     def build(poses: list[tuple[float, float, float]], agents: list[str] | None = None) -> World:
@@ -33,6 +33,13 @@ def world_at(cfg: DictConfig) -> Iterator:
         made.append(world)
         return world
 
+    return build, made
+
+
+@pytest.fixture
+def world_at(cfg: DictConfig) -> Iterator:
+    """Build a world of the named agents placed at the given poses; closed after the test."""
+    build, made = world_builder(cfg)
     yield build
     for world in made:
         world.close()

@@ -12,7 +12,7 @@ from mrbench.config import compose
 from mrbench.sim.arena import Arena
 from mrbench.sim.camera import vertical_fov_deg
 from mrbench.sim.world import World
-from tests.conftest import NOISE_OFF
+from tests.conftest import NOISE_OFF, world_builder
 
 ROAD, ROBOT, OTHER = 255, 127, 0
 BACKENDS = pytest.mark.parametrize("backend", ["pybullet", "raycast"])
@@ -21,15 +21,7 @@ BACKENDS = pytest.mark.parametrize("backend", ["pybullet", "raycast"])
 @pytest.fixture
 def world_on(backend: str) -> Iterator:
     """Like `world_at`, with the camera backend of the test's parameter."""
-    cfg = compose([*NOISE_OFF, f"camera={backend}"])
-    made: list[World] = []
-
-    def build(poses: list[tuple[float, float, float]], agents: list[str]) -> World:
-        world = World(Arena.from_config(cfg.arena), cfg.robots, cfg.camera, agents)
-        world.place(np.array(poses, dtype=np.float64))
-        made.append(world)
-        return world
-
+    build, made = world_builder(compose([*NOISE_OFF, f"camera={backend}"]))
     yield build
     for world in made:
         world.close()

@@ -84,7 +84,7 @@ def test_the_backend_is_a_config_choice_and_worlds_render_together() -> None:
 def test_a_lone_robot_sees_no_robot_and_absent_robots_are_nan() -> None:
     cfg = compose([])
     arena = Arena.from_config(cfg.arena)
-    ray = RaycastCamera(cfg.camera, arena, 0.11, 0.34)
+    ray = RaycastCamera(cfg.camera, arena, cfg.robots.diameter / 2, cfg.robots.height)
     poses = np.array([[-0.6, 0.6, 0.0], [-0.1, 0.6, 0.0]])  # the second 0.5 m ahead
     with_robot = ray.images(poses)[0]
     assert np.any(with_robot == 127)

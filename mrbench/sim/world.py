@@ -201,14 +201,10 @@ class World:
 def images_of(worlds: list[World]) -> list[np.ndarray]:
     """Every robot's image in each world, (N, H, W) uint8 each: the ray-cast camera renders
     all worlds in one call (the evaluation's 10 worlds step in lockstep)."""
-    cameras = [w.camera for w in worlds]
-    if not worlds or not all(isinstance(c, RaycastCamera) for c in cameras):
+    camera = worlds[0].camera if worlds else None
+    same_size = len({len(w.agents) for w in worlds}) == 1
+    if not (isinstance(camera, RaycastCamera) and same_size):  # worlds share one config
         return [w.images() for w in worlds]
-    counts = {len(w.agents) for w in worlds}
-    if len(counts) > 1:
-        return [w.images() for w in worlds]
-    camera = cameras[0]
-    assert isinstance(camera, RaycastCamera)
     poses = np.concatenate([w.poses for w in worlds])  # (W·N, 3)
     others = np.concatenate([others_of(w.poses) for w in worlds])  # (W·N, N − 1, 2)
     return np.split(camera.render(poses, others), len(worlds))
