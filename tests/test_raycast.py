@@ -101,3 +101,19 @@ def test_a_camera_above_the_tops_is_refused_for_raycast_only() -> None:
     with pytest.raises(ConfigError, match=r"camera\.mount_height.*camera=pybullet"):
         compose(["camera.mount_height=0.5"])
     assert compose(["camera=pybullet", "camera.mount_height=0.5"]).camera.mount_height == 0.5
+
+
+@pytest.mark.parametrize("arena", ["ring", "oval"])
+def test_culling_robots_outside_the_view_cone_changes_no_pixel(arena: str) -> None:
+    """Only (image, robot) pairs some ray can meet are ray-cast: the same images as all."""
+    cfg = compose([f"arena={arena}"])
+    world = World(Arena.from_config(cfg.arena), cfg.robots, cfg.camera)
+    world.close()
+    ray = RaycastCamera(cfg.camera, world.arena, world.radius, world.height)
+    uncut = RaycastCamera(cfg.camera, world.arena, world.radius, world.height)
+    uncut.half_angle = uncut.reach = math.inf  # every pair
+    poses = np.concatenate(_scenes(world.arena, world.radius, 200, 3, seed=2))  # (600, 3)
+    others = np.concatenate([others_of(p) for p in np.split(poses, 200)])
+    culled = ray.render(poses, others)
+    np.testing.assert_array_equal(culled, uncut.render(poses, others))
+    assert (culled == 127).any(axis=(1, 2)).mean() > 0.1  # robots are in view, not only culled

@@ -18,13 +18,15 @@ checks. The model needs the camera below the robots' and the walls' tops (the co
 refuses others: `camera=pybullet` renders any mount).
 
 float32 torch on one thread: its elementwise ops are ≈ 2× numpy's at these sizes, and a
-pixel costs ≈ 60 of them; a call's fixed cost (≈ 0.25 ms) is why the evaluation renders
-its 10 worlds in one call.
+pixel costs ≈ 45 of them; a call's fixed cost (≈ 0.2 ms) is why the evaluation renders
+its 10 worlds in one call. Only the (image, robot) pairs inside the view cone are ray-cast
+(a conservative cull: the same pixels, `tests/test_raycast.py` checks).
 """
 
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -87,6 +89,10 @@ class RaycastCamera:
         self.t_robot_limit = torch.tensor(below_top, dtype=f32)  # (P,)
         fx, fy = np.where(floor, t_floor, 0.0) * dx, np.where(floor, t_floor, 0.0) * dy
         self.fx, self.fy = torch.tensor(fx, dtype=f32), torch.tensor(fy, dtype=f32)  # floor hit
+        # the cone a robot side can be met in: the widest ray's angle off the heading and the
+        # farthest horizontal reach, both with a margin (culling is conservative)
+        self.half_angle = float(np.abs(np.arctan2(dy, dx)).max()) + 1e-3
+        self.reach = float((below_top * np.hypot(dx, dy)).max()) * 1.001 + 1e-3
 
     def images(self, poses: np.ndarray) -> np.ndarray:
         """Every robot's image in one world. (N, 3) → (N, H, W) uint8."""
@@ -96,7 +102,6 @@ class RaycastCamera:
         """Robot i's image. (N, 3) → (H, W) uint8."""
         return self.render(poses[i : i + 1], others_of(poses)[i : i + 1])[0]
 
-    @torch.no_grad()
     def render(self, poses: np.ndarray, others: np.ndarray) -> np.ndarray:
         """Images of M robots. poses (M, 3) x, y, yaw; others (M, K, 2) the centres of the
         robots each one can see (NaN for none) → (M, H, W) uint8, row 0 at the top.
@@ -108,7 +113,8 @@ class RaycastCamera:
         """
         poses = np.asarray(poses, np.float64).reshape(-1, 3)
         others = np.asarray(others, np.float64).reshape(len(poses), -1, 2)
-        others = np.nan_to_num(others, nan=ABSENT)  # no robot: one far beyond the far plane
+        if np.isnan(others).any():  # no robot: one far beyond the far plane
+            others = np.nan_to_num(others, nan=ABSENT)
         m, k = len(poses), others.shape[1]
         cos, sin = np.cos(poses[:, 2:3]), np.sin(poses[:, 2:3])  # (M, 1)
         ex, ey = poses[:, 0:1] + self.offset * cos, poses[:, 1:2] + self.offset * sin
@@ -119,32 +125,48 @@ class RaycastCamera:
         ox, oy = cos * rx + sin * ry, cos * ry - sin * rx
         cc = ox**2 + oy**2 - self.circle_radii(k) ** 2  # > 0: the eye is outside
         hx, hy = self.island_box
-        table = np.concatenate([cos, sin, ex, ey, -hx - ex, hx - ex, -hy - ey, hy - ey], axis=1)
-        table = torch.from_numpy(table.astype(np.float32))
-        c, s, ex_t, ey_t, x1, x2, y1, y2 = (table[:, j : j + 1] for j in range(8))  # (M, 1)
+        table = np.stack([cos, sin, ex, ey, -hx - ex, hx - ex, -hy - ey, hy - ey])  # (8, M, 1)
+        c, s, ex_t, ey_t, x1, x2, y1, y2 = torch.from_numpy(table.astype(np.float32)).unbind()
         # every circle at once: (M, K + I, P)
-        ox_t, oy_t, cc_t = (torch.from_numpy(v.astype(np.float32))[..., None] for v in (ox, oy, cc))
 
-        t_circles = self._circle_entry(ox_t, oy_t, cc_t)
-        # (M, P) the nearest robot side
-        t_robot = t_circles[:, :k].amin(dim=1) if k else torch.full((m, len(self.dx)), MISS)
+        t_robot = self._nearest_robot(ox[:, :k], oy[:, :k], cc[:, :k])  # (M, P)
         dx = (c * self.dx).addcmul_(s, self.dy, value=-1)  # (M, P) world-frame directions
         dy = (s * self.dx).addcmul_(c, self.dy)
         t_island = _box_entry(dx, dy, x1, x2, y1, y2) if hx > 0 else torch.full_like(dx, MISS)
         if len(self.island_discs):
-            t_island = torch.minimum(t_island, t_circles[:, k:].amin(dim=1))
+            discs_t = np.stack([ox[:, k:], oy[:, k:], cc[:, k:]])[..., None]  # (3, M, I, 1)
+            t_discs = self._circle_entry(*torch.from_numpy(discs_t.astype(np.float32)).unbind())
+            t_island = torch.minimum(t_island, t_discs.amin(dim=1))
         fx = (c * self.fx).addcmul_(s, self.fy, value=-1).add_(ex_t)  # (M, P) floor points
         fy = (s * self.fx).addcmul_(c, self.fy).add_(ey_t)
         # road: the floor point is inside the outer wall and comes before any robot and the
         # island (which also keeps it off the island: a point inside lies past its entry)
         first = torch.minimum(t_robot, t_island).sub_(self.t_floor)  # > 0: the floor first
         road = torch.minimum(self._road_margin(fx, fy), first).numpy() > 0  # NaN: never
-        robot = (t_robot < torch.minimum(t_island, self.t_robot_limit)).numpy()
+        robot = torch.minimum(t_island, self.t_robot_limit).sub_(t_robot).numpy() > 0
         # robot and road exclude each other (a robot comes before the floor or not at all)
         image = robot.view(np.uint8) * self.robot_minus_other
         image += road.view(np.uint8) * self.road_minus_other
         image += self.other
         return image.reshape(m, self.height, self.width)
+
+    def _nearest_robot(self, ox: np.ndarray, oy: np.ndarray, cc: np.ndarray) -> Tensor:
+        """The nearest robot side along each ray (≥ MISS for none) for the other robots at
+        ox, oy (M, K) from each eye, camera frame. (M, P).
+
+        Only the (image, robot) pairs inside the cone some ray can meet are ray-cast (about
+        a quarter of them on the ring), then folded into their images by a scatter-min.
+        """
+        d = np.hypot(ox, oy)  # (M, K) the eye's distance to each centre
+        off_axis = np.abs(np.arctan2(-oy, -ox)) - np.arcsin(np.minimum(self.radius / d, 1.0))
+        rows, cols = np.nonzero((d - self.radius <= self.reach) & (off_axis <= self.half_angle))
+        t_robot = torch.full((len(ox), len(self.dx)), MISS)
+        if len(rows):
+            pairs = np.stack([ox[rows, cols], oy[rows, cols], cc[rows, cols]])[..., None]
+            t = self._circle_entry(*torch.from_numpy(pairs.astype(np.float32)).unbind())  # (L, P)
+            index = torch.from_numpy(rows)[:, None].expand_as(t)
+            t_robot.scatter_reduce_(0, index, t, "amin")
+        return t_robot
 
     def _circle_entry(self, ox: Tensor, oy: Tensor, cc: Tensor) -> Tensor:
         """Near root of |o + t d|² = r² for circles at o (camera frame, …, 1) with cc =
@@ -172,10 +194,15 @@ class RaycastCamera:
 
 
 def others_of(poses: np.ndarray) -> np.ndarray:
-    """For each robot of a world, the centres of the others. (N, 3) → (N, N − 1, 2)."""
-    n = len(poses)
-    index = np.array([[j for j in range(n) if j != i] for i in range(n)], np.int64)
-    return poses[index.reshape(n, n - 1), :2] if n > 1 else np.zeros((n, 0, 2))
+    """For each robot of each world, the centres of the others. (…, N, 3) → (…, N, N − 1, 2)."""
+    n = poses.shape[-2]
+    return poses[..., _others_index(n), :2]
+
+
+@lru_cache
+def _others_index(n: int) -> np.ndarray:
+    """Row i: every robot index but i. (N, N − 1) int64."""
+    return np.array([[j for j in range(n) if j != i] for i in range(n)], np.int64).reshape(n, n - 1)
 
 
 def _box_entry(dx: Tensor, dy: Tensor, x1: Tensor, x2: Tensor, y1: Tensor, y2: Tensor) -> Tensor:

@@ -205,6 +205,8 @@ def images_of(worlds: list[World]) -> list[np.ndarray]:
     same_size = len({len(w.agents) for w in worlds}) == 1
     if not (isinstance(camera, RaycastCamera) and same_size):  # worlds share one config
         return [w.images() for w in worlds]
-    poses = np.concatenate([w.poses for w in worlds])  # (W·N, 3)
-    others = np.concatenate([others_of(w.poses) for w in worlds])  # (W·N, N − 1, 2)
-    return np.split(camera.render(poses, others), len(worlds))
+    poses = np.stack([w.poses for w in worlds])  # (W, N, 3)
+    others = others_of(poses)  # (W, N, N − 1, 2)
+    n = poses.shape[1]
+    images = camera.render(poses.reshape(-1, 3), others.reshape(len(worlds) * n, n - 1, 2))
+    return list(images.reshape(len(worlds), n, *images.shape[1:]))  # W × (N, H, W) uint8
