@@ -26,6 +26,7 @@ from torch.utils.flop_counter import FlopCounterMode
 from mrbench.config import CAMERA_BACKENDS, PRECISIONS, compose
 from mrbench.env import MultiRobotEnv
 from mrbench.evaluate import Evaluator
+from mrbench.heap import keep_freed_memory
 from mrbench.learn.curriculum import stages
 from mrbench.learn.dqn import DQNAgent, Mode
 from mrbench.learn.group import LearnerGroup, update_all
@@ -114,6 +115,7 @@ def bench(steps: int = 150, overrides: list[str] | tuple[str, ...] = ()) -> dict
 
     full = conf()
     torch.set_num_threads(int(full.threads))
+    keep_freed_memory()  # as every trial does (trial.setup)
     device = str(full.device)
     sync = torch.cuda.synchronize if device.startswith("cuda") else None
     cores = os.cpu_count() or 1
@@ -203,6 +205,7 @@ def trial_rates(
     and one evaluation's ms per test-run step, on `threads` torch threads. Top-level:
     worker processes run it too."""
     torch.set_num_threads(threads)
+    keep_freed_memory()
     cfg = compose(overrides)
     agents = list(cfg.robots.agents)
     rates = {}

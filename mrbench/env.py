@@ -16,7 +16,7 @@ from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
 from mrbench.config import ConfigError, compose
-from mrbench.reward import is_far, reward
+from mrbench.reward import Rewards, is_far, reward
 from mrbench.sim.arena import Arena
 from mrbench.sim.world import World, images_of
 
@@ -43,6 +43,8 @@ class MultiRobotEnv(ParallelEnv):
                 known = ", ".join(cfg.robots.agents)
                 raise ConfigError(f"agents: unknown robot {name!r}; robots.agents has {known}")
         self.cfg, self.mode = cfg, mode
+        self.rewards = Rewards.from_config(cfg.reward)  # read at every step: plain floats
+        self.max_steps = int(cfg.test.max_steps)
         self.possible_agents: list[str] = names
         self.agents: list[str] = []
         self.arena = Arena.from_config(cfg.arena)
@@ -120,11 +122,9 @@ class MultiRobotEnv(ParallelEnv):
             # A restarted robot begins a new episode: its previous image is its current one.
             prev = self._images[i] if restarted and collisions[i] else previous[i]
             obs[agent] = np.stack([self._images[i], prev])  # (2, H, W) uint8
-            rewards[agent] = reward(
-                int(acts[i]), infos[agent]["far"], collisions[i], self.cfg.reward
-            )
+            rewards[agent] = reward(int(acts[i]), infos[agent]["far"], collisions[i], self.rewards)
         ended = self.mode == "test" and any(c is not None for c in collisions)
-        cut = self.mode == "test" and not ended and self.t >= self.cfg.test.max_steps
+        cut = self.mode == "test" and not ended and self.t >= self.max_steps
         terminations = {a: ended for a in self.agents}
         truncations = {a: cut for a in self.agents}
         if ended or cut:
@@ -162,7 +162,7 @@ class MultiRobotEnv(ParallelEnv):
         self._arc = arc
 
     def _infos(self, collisions: list[str | None], sensors: np.ndarray) -> dict[str, dict]:
-        far_distance = float(self.cfg.reward.far_distance)
+        far_distance = self.rewards.far_distance
         return {
             agent: {
                 "pose": tuple(float(v) for v in self.world.poses[i]),

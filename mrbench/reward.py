@@ -2,7 +2,28 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
+
+
+@dataclass(frozen=True)
+class Rewards:
+    """conf/reward/'s numbers as plain floats: a DictConfig lookup costs ≈ 10 µs, and the
+    environment reads them for every robot at every step."""
+
+    far_distance: float
+    far_by_action: tuple[float, ...]
+    collision: float
+    otherwise: float
+
+    @classmethod
+    def from_config(cls, cfg: Any) -> Rewards:
+        return cls(
+            float(cfg.far_distance),
+            tuple(float(r) for r in cfg.far_by_action),
+            float(cfg.collision),
+            float(cfg.otherwise),
+        )
 
 
 def is_far(sensors: list[float] | tuple[float, ...], far_distance: float) -> bool:
@@ -10,8 +31,9 @@ def is_far(sensors: list[float] | tuple[float, ...], far_distance: float) -> boo
     return bool(min(sensors) >= far_distance)
 
 
-def reward(action: int, far: bool, collision: str | None, cfg: Any) -> float:
-    """D on a collision; else A/B/C by action when far; else `otherwise`."""
+def reward(action: int, far: bool, collision: str | None, cfg: Rewards | Any) -> float:
+    """D on a collision; else A/B/C by action when far; else `otherwise`. `cfg`:
+    `Rewards` or conf/reward/ itself."""
     if collision is not None:
         return float(cfg.collision)  # D
     if far:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 from omegaconf import DictConfig
 
-from mrbench.reward import is_far, reward
+from mrbench.reward import Rewards, is_far, reward
 
 
 @pytest.mark.parametrize(
@@ -25,6 +25,7 @@ def test_cases(
     cfg: DictConfig, action: int, far: bool, collision: str | None, expected: int
 ) -> None:
     assert reward(action, far, collision, cfg.reward) == expected
+    assert reward(action, far, collision, Rewards.from_config(cfg.reward)) == expected
 
 
 def test_far_needs_every_sensor_at_the_threshold() -> None:
