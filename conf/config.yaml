@@ -4,7 +4,7 @@ defaults:
   - arena: ring
   - robots: paper
   - reward: paper
-  - camera: raycast    # camera=pybullet: the reference renderer (≥ 99.5 % the same pixels, 10-20× slower)
+  - camera: raycast    # camera=pybullet: the reference renderer (≥ 99.5 % the same pixels, 4–20× slower)
   - agent: dqn
   - curriculum: none
   - _self_

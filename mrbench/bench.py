@@ -37,12 +37,12 @@ from mrbench.trial import evaluation_steps, together
 def _time(
     fn: Callable[[], Any], repeat: int, warmup: int = 3, sync: Callable[[], Any] | None = None
 ) -> float:
-    """Seconds per call, the best of three rounds of `repeat` calls (`sync`: wait for a
+    """Seconds per call, the best of five rounds of `repeat` calls (`sync`: wait for a
     GPU's queue before reading the clock)."""
     for _ in range(warmup):
         fn()
     best = float("inf")
-    for _ in range(3):
+    for _ in range(5):  # the machine's timings vary by 10-30 % from moment to moment
         if sync:
             sync()
         start = time.perf_counter()
@@ -233,8 +233,8 @@ def _camera(cfg: Any) -> dict[str, float]:
     for j, env in enumerate(envs):
         env.reset(seed=j)
     worlds = [env.world for env in envs]
-    per_world = _time(worlds[0].images, 30)
-    per_all = _time(lambda: images_of(worlds), 10)
+    per_world = _time(worlds[0].images, 100)
+    per_all = _time(lambda: images_of(worlds), 50)
     rng = np.random.default_rng(0)
     step = _time(lambda: envs[0].step({a: int(rng.integers(5)) for a in agents}), 100)
     for env in envs:

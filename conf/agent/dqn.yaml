@@ -8,7 +8,8 @@ replay_capacity: 100000   # §4.1
 # target network's TD targets stay fp32. Measured, slow robot alone, 10,000 steps, mean
 # test-run steps over the evaluations from step 5,000 on (evaluations >= 400 of 11), seeds
 # 0/1/2: fp32 138 (1), 280 (4), 384 (7); this bf16 130 (1), 361 (6), 350 (5): as well.
-# All-bf16 (acting and targets too) learned worse: 75 (0), 82 (0), 362 (7).
+# All-bf16 (acting and targets too) learned worse: 75 (0), 82 (0), 362 (7); bf16 update
+# and TD targets (acting fp32), 12.9 → 10.7 ms per update, too: 153 (2), 119 (1), 287 (3).
 # Curves: reports/dev/precision_slow_alone.png. fp32: the exact reference.
 precision: bf16
 update_together: auto     # one batched update of all learning robots (mrbench/learn/group.py): auto = on CUDA
