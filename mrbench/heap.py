@@ -3,9 +3,10 @@
 The update allocates and frees activations and gradients of a few MB each, dozens of
 times per update. By default glibc serves such blocks by `mmap` (or trims the heap's top
 when they are freed) and hands the pages back to the kernel; the next update faults them
-in again, zero-filled. Measured with `mrbench bench`: one bf16 update 17.8 → 12.9 ms with
-both thresholds raised (either alone: no gain). Freed memory then stays with the process,
-so its RSS is its high-water mark, which the bench reports.
+in again, zero-filled. Measured, one agent's updates in a loop: one bf16 update 17.8 →
+12.9 ms with both thresholds raised (either alone: no gain); in the three-robot training
+loop 16.8 → 13.7 ms. Freed memory then stays with the process, so its RSS is its
+high-water mark, which the bench reports.
 """
 
 from __future__ import annotations

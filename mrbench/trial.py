@@ -112,7 +112,7 @@ def setup(cfg: DictConfig) -> Trial:
     torch.manual_seed(cfg.seed)
     torch.use_deterministic_algorithms(True)
     torch.set_num_threads(int(cfg.threads))
-    keep_freed_memory()  # the update's buffers stay mapped: ≈ 28 % faster updates (heap.py)
+    keep_freed_memory()  # the update's buffers stay mapped: 18–27 % faster updates (heap.py)
     env_seed, *agent_seeds = np.random.SeedSequence(cfg.seed).spawn(1 + len(agents))
     obs_shape = (2, int(cfg.camera.height), int(cfg.camera.width))
     learners = {

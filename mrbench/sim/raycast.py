@@ -127,8 +127,6 @@ class RaycastCamera:
         hx, hy = self.island_box
         table = np.stack([cos, sin, ex, ey, -hx - ex, hx - ex, -hy - ey, hy - ey])  # (8, M, 1)
         c, s, ex_t, ey_t, x1, x2, y1, y2 = torch.from_numpy(table.astype(np.float32)).unbind()
-        # every circle at once: (M, K + I, P)
-
         t_robot = self._nearest_robot(ox[:, :k], oy[:, :k], cc[:, :k])  # (M, P)
         dx = (c * self.dx).addcmul_(s, self.dy, value=-1)  # (M, P) world-frame directions
         dy = (s * self.dx).addcmul_(c, self.dy)
