@@ -119,8 +119,11 @@ class RaycastCamera:
         cos, sin = np.cos(poses[:, 2:3]), np.sin(poses[:, 2:3])  # (M, 1)
         ex, ey = poses[:, 0:1] + self.offset * cos, poses[:, 1:2] + self.offset * sin
         # circles: the other robots, then the island's discs (an oval's), in camera frames
-        discs = np.broadcast_to(self.island_discs, (m, len(self.island_discs), 2))
-        rel = np.concatenate([others, discs], axis=1)  # (M, K + I, 2)
+        if len(self.island_discs):
+            discs = np.broadcast_to(self.island_discs, (m, len(self.island_discs), 2))
+            rel = np.concatenate([others, discs], axis=1)  # (M, K + I, 2)
+        else:
+            rel = others  # (M, K, 2)
         rx, ry = ex - rel[..., 0], ey - rel[..., 1]  # the eye relative to each centre
         ox, oy = cos * rx + sin * ry, cos * ry - sin * rx
         cc = ox**2 + oy**2 - self.circle_radii(k) ** 2  # > 0: the eye is outside
