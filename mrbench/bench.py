@@ -82,20 +82,14 @@ def matmul_peak(
 
 
 def _agent(cfg: Any, seed: int = 0) -> DQNAgent:
+    """A learner of `cfg` whose replay memory holds a few batches of random transitions."""
+    agent = DQNAgent.from_config(cfg, np.random.default_rng(seed))
     frame_shape = (int(cfg.camera.height), int(cfg.camera.width))
-    n_actions = len(cfg.robots.actions)
-    agent = DQNAgent(
-        cfg.agent,
-        cfg.reward.profit_sharing,
-        (2, *frame_shape),
-        n_actions,
-        np.random.default_rng(seed),
-        device=str(cfg.device),
-    )
     rng = np.random.default_rng(seed)
     for t in range(int(cfg.agent.batch_size) * 4):
         frame = rng.integers(0, 256, frame_shape, dtype=np.uint8)
-        agent.replay.add(frame, int(rng.integers(5)), 10.0, bool(t % 50 == 49), t == 0)
+        action = int(rng.integers(agent.n_actions))
+        agent.replay.add(frame, action, 10.0, bool(t % 50 == 49), t == 0)
     return agent
 
 
@@ -149,10 +143,10 @@ def bench(steps: int = 150, overrides: list[str] | tuple[str, ...] = ()) -> dict
 
     # acting and evaluation
     agent = _agent(cfg)
-    batch = np.zeros((10, 2, int(cfg.camera.height), int(cfg.camera.width)), np.uint8)
+    runs = int(cfg.train.eval_runs)  # an evaluation's batch: one observation per test run
+    batch = np.zeros((runs, 2, int(cfg.camera.height), int(cfg.camera.width)), np.uint8)
     results["greedy_forward_ms"] = {
-        "batch_1": 1e3 * _time(lambda: agent.greedy(batch[:1]), 50),
-        "batch_10": 1e3 * _time(lambda: agent.greedy(batch), 50),
+        f"batch_{n}": 1e3 * _time(lambda n=n: agent.greedy(batch[:n]), 50) for n in (1, runs)
     }
     agents = list(full.robots.agents)
     learners = {a: _agent(full, i) for i, a in enumerate(agents)}
@@ -235,8 +229,8 @@ def _camera(cfg: Any) -> dict[str, float]:
     worlds = [env.world for env in envs]
     per_world = _time(worlds[0].images, 100)
     per_all = _time(lambda: images_of(worlds), 50)
-    rng = np.random.default_rng(0)
-    step = _time(lambda: envs[0].step({a: int(rng.integers(5)) for a in agents}), 100)
+    rng, n_actions = np.random.default_rng(0), len(cfg.robots.actions)
+    step = _time(lambda: envs[0].step({a: int(rng.integers(n_actions)) for a in agents}), 100)
     for env in envs:
         env.close()
     return {
@@ -320,8 +314,11 @@ def table(results: dict[str, Any]) -> str:
             f"  {name:15s} {row['ms']:7.2f} ms  {row['gflops']:6.1f} GFLOP/s  "
             f"{100 * row['of_peak']:5.1f} % of peak  ×{row['speedup_vs_fp32']:.2f} vs fp32"
         )
-    g = results["greedy_forward_ms"]
-    lines.append(f"greedy forward: batch 1 {g['batch_1']:.2f} ms, batch 10 {g['batch_10']:.2f} ms")
+    greedy = ", ".join(
+        f"batch {k.removeprefix('batch_')} {ms:.2f} ms"
+        for k, ms in results["greedy_forward_ms"].items()
+    )
+    lines.append(f"greedy forward: {greedy}")
     e = results["evaluation"]
     lines.append(
         f"one evaluation (10 test runs, {e['test_run_steps']} steps): {e['seconds']:.1f} s"

@@ -84,7 +84,7 @@ class Evaluator:
             Trace.empty(
                 self.present,
                 len(self.envs),
-                int(env0.cfg.test.max_steps),
+                env0.max_steps,
                 len(env0.world.sensor_angles),
                 shape,
             )

@@ -114,16 +114,8 @@ def setup(cfg: DictConfig) -> Trial:
     torch.set_num_threads(int(cfg.threads))
     keep_freed_memory()  # the update's buffers stay mapped: 18–27 % faster updates (heap.py)
     env_seed, *agent_seeds = np.random.SeedSequence(cfg.seed).spawn(1 + len(agents))
-    obs_shape = (2, int(cfg.camera.height), int(cfg.camera.width))
     learners = {
-        a: DQNAgent(
-            cfg.agent,
-            cfg.reward.profit_sharing,
-            obs_shape,
-            len(cfg.robots.actions),
-            np.random.default_rng(s),
-            device=str(cfg.device),
-        )
+        a: DQNAgent.from_config(cfg, np.random.default_rng(s))
         for a, s in zip(agents, agent_seeds, strict=True)
     }
     plan = stages(cfg.curriculum, agents, int(cfg.train.steps))

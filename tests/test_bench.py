@@ -46,7 +46,7 @@ def test_bench_writes_every_key(tmp_path: Path) -> None:
 
 def test_bf16_updates_keep_fp32_weights() -> None:
     cfg = compose(["agent.precision=bf16", "agent.replay_capacity=100", "agent.batch_size=4"])
-    agent = DQNAgent(cfg.agent, cfg.reward.profit_sharing, (2, 27, 48), 5, np.random.default_rng(0))
+    agent = DQNAgent.from_config(cfg, np.random.default_rng(0))
     rng = np.random.default_rng(1)
     for t in range(8):
         agent.replay.add(rng.integers(0, 256, (27, 48), dtype=np.uint8), 0, 10.0, False, t == 0)
@@ -81,7 +81,7 @@ def test_bf16_is_the_online_networks_update_only() -> None:
     import torch.nn.functional as F
 
     cfg = compose(["agent.precision=bf16", "agent.replay_capacity=100", "agent.batch_size=8"])
-    agent = DQNAgent(cfg.agent, cfg.reward.profit_sharing, (2, 27, 48), 5, np.random.default_rng(0))
+    agent = DQNAgent.from_config(cfg, np.random.default_rng(0))
     rng = np.random.default_rng(1)
     for t in range(20):
         agent.replay.add(rng.integers(0, 256, (27, 48), dtype=np.uint8), t % 5, 1.0, False, t == 0)

@@ -21,7 +21,7 @@ SMALL = [
 def _agent(*overrides: str) -> DQNAgent:
     cfg = compose([*SMALL, *overrides])
     torch.manual_seed(0)
-    return DQNAgent(cfg.agent, cfg.reward.profit_sharing, (2, 27, 48), 5, np.random.default_rng(0))
+    return DQNAgent.from_config(cfg, np.random.default_rng(0))
 
 
 def _obs(rng: np.random.Generator) -> np.ndarray:

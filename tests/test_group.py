@@ -25,12 +25,12 @@ DEVICES = ["cpu", pytest.param("cuda", marks=pytest.mark.skipif(NO_GPU, reason="
 
 
 def _learners(*overrides: str, device: str = "cpu") -> list[DQNAgent]:
-    cfg = compose([*SMALL, *overrides])
+    cfg = compose([*SMALL, *overrides, f"device={device}"])
     learners = []
     for k in range(3):
         torch.manual_seed(k)
         rng = np.random.default_rng(k)
-        agent = DQNAgent(cfg.agent, cfg.reward.profit_sharing, (2, 27, 48), 5, rng, device)
+        agent = DQNAgent.from_config(cfg, rng)
         rng = np.random.default_rng(10 + k)
         for t in range(30):
             frame = rng.integers(0, 256, (27, 48), dtype=np.uint8)

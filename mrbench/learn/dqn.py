@@ -50,6 +50,14 @@ class DQNAgent:
         self.learn_steps = 0  # steps this robot has spent learning, warm-up included
         self.updates = 0
 
+    @classmethod
+    def from_config(cls, cfg: Any, rng: np.random.Generator) -> DQNAgent:
+        """A robot's learner for a whole composed config: the observation shape, the
+        number of actions and the device come from it."""
+        obs_shape = (2, int(cfg.camera.height), int(cfg.camera.width))
+        n_actions = len(cfg.robots.actions)
+        return cls(cfg.agent, cfg.reward.profit_sharing, obs_shape, n_actions, rng, str(cfg.device))
+
     # --- acting --------------------------------------------------------------------------
 
     @property

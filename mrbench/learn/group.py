@@ -27,7 +27,8 @@ STATE_KEYS = ("n", "g", "delta")
 
 
 def _stack_and_share(tensors: list[Tensor]) -> Tensor:
-    """Stack tensors (K, …) and make each one a view of its slice."""
+    """Stack tensors (K, …) and make each one (a parameter or an optimizer state) a view
+    of its slice."""
     stacked = torch.stack([t.detach() for t in tensors]).contiguous()
     for k, t in enumerate(tensors):
         t.data = stacked[k]
@@ -61,10 +62,7 @@ class LearnerGroup:
                     state.update({key: torch.zeros_like(param) for key in STATE_KEYS})
                 states.append(state)
             for key in STATE_KEYS:
-                stacked = torch.stack([s[key] for s in states]).contiguous()
-                for k, s in enumerate(states):
-                    s[key] = stacked[k]
-                self.state[key].append(stacked)
+                self.state[key].append(_stack_and_share([s[key] for s in states]))
         group = first.optimizer.param_groups[0]
         self.hyper = {k: float(group[k]) for k in ("lr", "alpha", "momentum", "eps")}
         self.gamma = float(first.cfg.gamma)
