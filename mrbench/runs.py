@@ -30,6 +30,8 @@ import pandas as pd
 import torch
 from omegaconf import DictConfig, OmegaConf
 
+from mrbench.machine import cpu_info
+
 CHECKPOINTS_KEPT: Final[int] = 2
 _UMASK: Final[int] = os.umask(0o022)
 os.umask(_UMASK)
@@ -192,6 +194,7 @@ class TrialFolder:
             git=_git(),
             versions=_versions(),
             host=socket.gethostname(),
+            cpu=cpu_info(),
             python=platform.python_version(),
             threads=int(cfg.threads),
             device=str(cfg.device),
