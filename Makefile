@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 
 .DEFAULT_GOAL := help
-.PHONY: help setup test test-all lint format clean arena smoke reproduce report bench
+.PHONY: help setup test test-all lint format clean arena smoke reproduce report report-runs archive bench
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  %-10s %s\n", $$1, $$2}'
@@ -47,8 +47,14 @@ reproduce: setup  ## the paper: 10 seeds x {no curriculum, curriculum} into runs
 	$(BIN)/mrbench run +experiment=curriculum
 	$(BIN)/mrbench report runs/curriculum --out reports
 
-report: setup  ## rebuild reports/<experiment>/ (figures, CSVs, summary.md) from runs/
+report: setup  ## rebuild reports/<experiment>/ from the committed trials in results/ (the paper's)
+	$(BIN)/mrbench report results --out reports
+
+report-runs: setup  ## rebuild reports/<experiment>/ from your own trials in runs/
 	$(BIN)/mrbench report runs --out reports
+
+archive: setup  ## copy runs/'s complete trials' small files into results/ (to commit them)
+	$(BIN)/mrbench archive runs results
 
 bench: setup  ## measure the real code's speed and project the paper experiment (reports/bench.json)
 	$(BIN)/mrbench bench --json reports/bench.json

@@ -8,7 +8,7 @@ from typing import Annotated
 
 import typer
 
-from mrbench.config import ConfigError
+from mrbench.errors import ConfigError
 
 app = typer.Typer(
     help="mrbench: three camera-driven DQN robots in a ring corridor, with and without curriculum.",
@@ -93,6 +93,25 @@ def report(
             continue
         for path in write_report(exp, out / name):
             typer.echo(str(path))
+
+
+@app.command(name="archive")
+def archive_trials(
+    runs_dir: Annotated[Path, typer.Argument(help="a run store or experiment folder")],
+    dest: Annotated[Path, typer.Argument(help="the archive (committed), e.g. results")],
+    replace: Annotated[
+        bool, typer.Option(help="overwrite trials already archived with other contents")
+    ] = False,
+) -> None:
+    """Copy each complete trial's small files (tables, config, meta, traces) into DEST."""
+    from mrbench.archive import archive
+
+    try:
+        rows = archive(runs_dir, dest, replace)
+    except ConfigError as err:
+        raise fail(str(err)) from None
+    for name, what in rows:
+        typer.echo(f"{name}: {what}")
 
 
 @app.command()

@@ -17,13 +17,11 @@ from hydra.errors import HydraException
 from omegaconf import MISSING, DictConfig, OmegaConf, open_dict
 from omegaconf.errors import OmegaConfBaseException
 
+from mrbench.errors import ConfigError
+from mrbench.learn.curriculum import stages
 from mrbench.sim.arena import START_POINTS
 
 CONF_DIR: Final[Path] = Path(__file__).resolve().parent.parent / "conf"
-
-
-class ConfigError(ValueError):
-    """A config value that cannot be used; the message is one line naming the key."""
 
 
 # --- schemas: types and the set of allowed keys (the values live in conf/ only) --------
@@ -294,8 +292,6 @@ def validate(cfg: DictConfig) -> DictConfig:
         )
     threads = cfg.get("threads", 1)
     _require(isinstance(threads, int) and threads >= 1, "threads", threads, "an integer >= 1")
-    from mrbench.learn.curriculum import stages  # the stages resolve against the robots
-
     stages(cfg.curriculum, list(cfg.robots.agents), int(cfg.train.steps))
     return cfg
 

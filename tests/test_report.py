@@ -176,3 +176,18 @@ def test_the_report_is_rebuilt_identically(store: Path, tmp_path: Path) -> None:
     first = {p.name: p.read_bytes() for p in report(exp, tmp_path / "one")}
     second = {p.name: p.read_bytes() for p in report(load([store])["exp"], tmp_path / "two")}
     assert first == second
+
+
+def test_the_stage_tables_pool_each_seeds_stage_mean(store: Path) -> None:
+    from mrbench.report import stages
+
+    exp = load([store])["exp"]
+    runs = stages.test_run_table(exp).set_index("condition")
+    # seed 0: mean(50, 100, 150, 200) = 125, seed 1: 145 → 135 over the two seeds
+    assert runs.loc["curriculum=none", "steps"].startswith("135.0 [")
+    assert runs.loc["curriculum=none", "n"] == 2
+    train = stages.training(exp)
+    assert set(train["stage"]) == {"all"} and len(train) == 6  # 2 conditions × 3 robots
+    axis = stages.by_axis(exp, [0, 1000, 2000]).set_index(["condition", "axis"])
+    # evaluations at 500 and 1,000 fall in (0, 1,000]: seed 0 mean 75, seed 1 95 → 85
+    assert axis.loc[("curriculum=none", "env_step"), "(0, 1,000]"].startswith("85.0 [")

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from mrbench.config import ConfigError
+from mrbench.errors import ConfigError
 
 
 @dataclass(frozen=True)

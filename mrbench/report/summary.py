@@ -9,7 +9,7 @@ from typing import Any, Final
 import numpy as np
 import pandas as pd
 
-from mrbench.report import figures
+from mrbench.report import figures, stages
 from mrbench.report.aggregate import Condition, Experiment
 from mrbench.report.stats import first_reaching, iqm, prob_improvement
 
@@ -208,6 +208,17 @@ def write(
     commits = {f"{g.get('commit')}{' (dirty)' if g.get('dirty') else ''}" for g in gits}
     lines += ["", "## Versions", "", f"- git: {', '.join(sorted(commits))}"]
     lines += [f"- packages: {v}" for v in sorted(versions)]
+    lines += ["", "## Where the trials ran", ""]
+    lines += ["| trial | CPU | AVX-512 BF16 | AMX | precision | device | commit |"]
+    lines += ["|---|---|---|---|---|---|---|"]
+    for t in exp.trials:
+        cpu = t.meta.get("cpu") or {}
+        flag = {True: "yes", False: "no", None: "?"}
+        lines.append(
+            f"| {t.name} | {cpu.get('model', '?')} | {flag[cpu.get('avx512_bf16')]} | "
+            f"{flag[cpu.get('amx_bf16')]} | {_get(t.config, 'agent.precision')} | "
+            f"{t.meta.get('device', '?')} | {str((t.meta.get('git') or {}).get('commit'))[:7]} |"
+        )
     lines += [
         "",
         "## Statistics",
@@ -242,12 +253,44 @@ def write(
         ("(c) the curriculum speeds learning up", verdict_curriculum(with_c, without)),
     ):
         lines.append(f"- {name}: **{verdict}**: {numbers}")
+    lines += _stage_section(exp)
     if chosen:
         lines += ["", "## Drawn test runs (trajectory.png)", ""]
         lines += [f"- {what}: {where}" for what, where in chosen.items()]
     path = out / "summary.md"
     path.write_text("\n".join(lines) + "\n")
     return path
+
+
+def _stage_section(exp: Experiment) -> list[str]:
+    """The curriculum examined stage by stage (mrbench/report/stages.py)."""
+    agents = exp.trials[0].config["robots"]["agents"]
+    slow = min(agents, key=lambda a: agents[a])
+    last = max(int(t.evals["env_step"].max()) for t in exp.trials)
+    every = int(exp.trials[0].config["train"]["eval_every"])
+    edges = sorted({every * round(last * i / 4 / every) for i in range(5)} | {last})
+    return [
+        "",
+        "## The curriculum, stage by stage",
+        "",
+        "Mean over seeds of each seed's value, 95 % bootstrap interval over seeds, n seeds.",
+        "",
+        "### Test runs per stage: length, and which robot ended them and how",
+        "",
+        *stages.markdown(stages.test_run_table(exp)),
+        "",
+        "### Training per stage and robot: collisions per window, ε",
+        "",
+        *stages.markdown(stages.training(exp)),
+        "",
+        f"### The slow robot (`{slow}`): first and last evaluation of each stage",
+        "",
+        *stages.markdown(stages.slow_skill(exp, slow)),
+        "",
+        "### What each step axis of Fig. 9 credits: mean test-run steps (three robots) by bin",
+        "",
+        *stages.markdown(stages.by_axis(exp, edges)),
+    ]
 
 
 def report(exp: Experiment, out: Path) -> list[Path]:

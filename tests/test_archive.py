@@ -1,0 +1,103 @@
+"""`mrbench archive`: a committed copy of complete trials that `mrbench report` reads as
+it reads runs/, byte for byte, without checkpoints or recordings."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from mrbench.runs import TrialFolder
+from tests.test_app import TINY, mrbench
+
+
+def cli(*args: str | Path) -> subprocess.CompletedProcess:
+    command = [sys.executable, "-m", "mrbench.cli", *map(str, args)]
+    return subprocess.run(command, capture_output=True, text=True, check=False)
+
+
+def files(folder: Path) -> dict[str, bytes]:
+    """Every file under folder by relative path; summary.md without its git line."""
+    out = {}
+    for path in sorted(p for p in folder.rglob("*") if p.is_file()):
+        data = path.read_bytes()
+        if path.name == "summary.md":
+            data = b"\n".join(x for x in data.split(b"\n") if not x.startswith(b"- git:"))
+        out[str(path.relative_to(folder))] = data
+    return out
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    tmp = tmp_path_factory.mktemp("archive")
+    done = mrbench(tmp, "+experiment=smoke", *TINY)
+    assert done.returncode == 0, done.stderr[-2000:]
+    return tmp / "runs"
+
+
+def test_the_archive_holds_the_small_files_and_reports_byte_identically(
+    runs: Path, tmp_path: Path
+) -> None:
+    archived = cli("archive", runs, tmp_path / "results")
+    assert archived.returncode == 0, archived.stderr
+    assert archived.stdout.count("archived") == 4
+    trials = sorted((tmp_path / "results" / "t").glob("*/seed=*"))
+    assert len(trials) == 4
+    for trial in trials:
+        names = {p.name for p in trial.iterdir()}
+        assert names == {
+            "config.yaml",
+            "overrides.yaml",
+            "meta.json",
+            "train.csv",
+            "eval.csv",
+            "trajectories",
+        }
+        assert list((trial / "trajectories").glob("eval-*.npz"))
+    # the same report from the archive as from the run store
+    assert cli("report", runs, "--out", tmp_path / "a").returncode == 0
+    assert cli("report", tmp_path / "results", "--out", tmp_path / "b").returncode == 0
+    a, b = files(tmp_path / "a"), files(tmp_path / "b")
+    assert a.keys() == b.keys() and "t/fig9_curriculum.png" in a
+    assert a == b
+    # archiving again changes nothing
+    again = cli("archive", runs, tmp_path / "results")
+    assert again.returncode == 0 and again.stdout.count("unchanged") == 4
+
+
+def test_an_archived_trial_with_other_contents_is_refused_unless_replaced(
+    runs: Path, tmp_path: Path
+) -> None:
+    assert cli("archive", runs, tmp_path / "results").returncode == 0
+    (trial,) = (tmp_path / "results" / "t").glob("*curriculum=none*/seed=0")
+    (trial / "eval.csv").write_text("eval\n")
+    refused = cli("archive", runs, tmp_path / "results")
+    assert refused.returncode == 2 and "--replace" in refused.stderr
+    assert "Traceback" not in refused.stderr and (trial / "eval.csv").read_text() == "eval\n"
+    replaced = cli("archive", runs, tmp_path / "results", "--replace")
+    assert replaced.returncode == 0
+    source = runs / trial.relative_to(tmp_path / "results") / "eval.csv"
+    assert (trial / "eval.csv").read_bytes() == source.read_bytes()
+
+
+def test_incomplete_trials_stay_out_and_an_empty_store_is_an_error(
+    runs: Path, tmp_path: Path
+) -> None:
+    (folder,) = runs.glob("t/*curriculum=none*/seed=1")
+    meta = TrialFolder(folder).meta()
+    TrialFolder(folder).write_meta(status="interrupted")
+    try:
+        out = cli("archive", runs, tmp_path / "results")
+        assert out.returncode == 0
+        name = folder.relative_to(runs)
+        assert f"{name}: not complete, left out" in out.stdout
+        assert not (tmp_path / "results" / name).exists()
+    finally:
+        (folder / "meta.json").write_text(json.dumps(meta, indent=2, sort_keys=True) + "\n")
+    (tmp_path / "empty").mkdir()
+    empty = cli("archive", tmp_path / "empty", tmp_path / "results2")
+    assert empty.returncode == 2 and "no complete trial" in empty.stderr
+    assert not (tmp_path / "results2").exists()
