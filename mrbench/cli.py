@@ -164,6 +164,35 @@ def view(
 
 
 @app.command()
+def video(
+    run_dir: Annotated[Path, typer.Argument(help="a trial folder with trajectories/")],
+    evaluation: Annotated[
+        int | None, typer.Option("--eval", help="traced evaluation (default: the last)")
+    ] = None,
+    run: Annotated[
+        int | None, typer.Option("--run", help="test run of it (default: the longest)")
+    ] = None,
+    out: Annotated[Path, typer.Option("-o", "--out", help="the .mp4 to write")] = Path(
+        "test_run.mp4"
+    ),
+    still: Annotated[
+        Path | None, typer.Option(help="also write the middle frame as this .png")
+    ] = None,
+) -> None:
+    """Write a traced test run as an mp4: arena, robots, trails, cameras, collisions."""
+    from mrbench.video import load_run, write_video
+
+    if out.suffix != ".mp4":
+        raise fail(f"--out {out}: must end in .mp4")
+    try:
+        test = load_run(run_dir, evaluation, run)
+        frames = write_video(test, out, still)
+    except ConfigError as err:
+        raise fail(str(err)) from None
+    typer.echo(f"{out}: evaluation {test.evaluation}, test run {test.run}, {frames} frames")
+
+
+@app.command()
 def bench(
     overrides: Annotated[
         list[str] | None,

@@ -21,7 +21,7 @@ from mrbench.errors import ConfigError
 from mrbench.learn.curriculum import stages
 from mrbench.sim.arena import START_POINTS
 
-CONF_DIR: Final[Path] = Path(__file__).resolve().parent.parent / "conf"
+CONF_DIR: Final[Path] = Path(__file__).resolve().parent / "conf"  # shipped in the wheel
 
 
 # --- schemas: types and the set of allowed keys (the values live in conf/ only) --------

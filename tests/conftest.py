@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -43,3 +44,15 @@ def world_at(cfg: DictConfig) -> Iterator:
     yield build
     for world in made:
         world.close()
+
+
+@pytest.fixture(scope="session")
+def tiny_runs(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A run store with the smoke experiment at tiny size (4 complete trials with traces),
+    made once per test session; tests must not change it."""
+    from tests.test_app import TINY, mrbench
+
+    tmp = tmp_path_factory.mktemp("tiny")
+    done = mrbench(tmp, "+experiment=smoke", *TINY)
+    assert done.returncode == 0, done.stderr[-2000:]
+    return tmp / "runs"

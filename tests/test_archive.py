@@ -8,10 +8,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
-
 from mrbench.runs import TrialFolder
-from tests.test_app import TINY, mrbench
 
 
 def cli(*args: str | Path) -> subprocess.CompletedProcess:
@@ -30,17 +27,10 @@ def files(folder: Path) -> dict[str, bytes]:
     return out
 
 
-@pytest.fixture(scope="module")
-def runs(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    tmp = tmp_path_factory.mktemp("archive")
-    done = mrbench(tmp, "+experiment=smoke", *TINY)
-    assert done.returncode == 0, done.stderr[-2000:]
-    return tmp / "runs"
-
-
 def test_the_archive_holds_the_small_files_and_reports_byte_identically(
-    runs: Path, tmp_path: Path
+    tiny_runs: Path, tmp_path: Path
 ) -> None:
+    runs = tiny_runs
     archived = cli("archive", runs, tmp_path / "results")
     assert archived.returncode == 0, archived.stderr
     assert archived.stdout.count("archived") == 4
@@ -69,8 +59,9 @@ def test_the_archive_holds_the_small_files_and_reports_byte_identically(
 
 
 def test_an_archived_trial_with_other_contents_is_refused_unless_replaced(
-    runs: Path, tmp_path: Path
+    tiny_runs: Path, tmp_path: Path
 ) -> None:
+    runs = tiny_runs
     assert cli("archive", runs, tmp_path / "results").returncode == 0
     (trial,) = (tmp_path / "results" / "t").glob("*curriculum=none*/seed=0")
     (trial / "eval.csv").write_text("eval\n")
@@ -84,8 +75,9 @@ def test_an_archived_trial_with_other_contents_is_refused_unless_replaced(
 
 
 def test_incomplete_trials_stay_out_and_an_empty_store_is_an_error(
-    runs: Path, tmp_path: Path
+    tiny_runs: Path, tmp_path: Path
 ) -> None:
+    runs = tiny_runs
     (folder,) = runs.glob("t/*curriculum=none*/seed=1")
     meta = TrialFolder(folder).meta()
     TrialFolder(folder).write_meta(status="interrupted")

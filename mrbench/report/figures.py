@@ -207,9 +207,9 @@ def _traces(exp: Experiment) -> list[tuple[TrialData, int, dict[str, Any]]]:
     return found
 
 
-def pick_runs(exp: Experiment) -> tuple[tuple | None, tuple | None]:
+def pick_runs(exp: Experiment) -> tuple[tuple | None, tuple | None, tuple | None]:
     """(a late run with the most overtakes, else the longest late run; a late run that
-    ended in a robot collision)."""
+    ended in a robot collision; the longest late run), each (trial, eval, run, score, trace)."""
     best_overtake, robot_hit, longest = None, None, None
     for t, k, data in sorted(_traces(exp), key=lambda x: (-x[1], x[0].name)):
         if len(data["agents"]) < len(t.config["robots"]["agents"]):
@@ -226,7 +226,7 @@ def pick_runs(exp: Experiment) -> tuple[tuple | None, tuple | None]:
             steps = int(data["steps"][j])
             if longest is None or (k, steps) > (longest[1], int(longest[4]["steps"][longest[2]])):
                 longest = (t, k, j, 0, data)
-    return best_overtake or longest, robot_hit
+    return best_overtake or longest, robot_hit, longest
 
 
 def _draw_run(
@@ -267,7 +267,7 @@ def _draw_run(
 
 def trajectories(exp: Experiment, out: Path) -> dict[str, str]:
     """Fig. 7 (an overtake, every 20 steps) and Fig. 8 (a robot–robot collision, every 10)."""
-    overtake, hit = pick_runs(exp)
+    overtake, hit, _ = pick_runs(exp)
     fig, axes = plt.subplots(1, 2, figsize=(13, 4.6), constrained_layout=True)
     chosen = {}
     first = (

@@ -293,6 +293,25 @@ def _stage_section(exp: Experiment) -> list[str]:
     ]
 
 
+def _video(exp: Experiment, out: Path) -> dict[str, str]:
+    """The longest late test run as longest_test_run.mp4 (mrbench video), and where from."""
+    from mrbench.video import load_run, write_video
+
+    longest = figures.pick_runs(exp)[2]
+    if longest is None:
+        return {}
+    trial, k, j = longest[:3]
+    write_video(
+        load_run(trial.path, k, j), out / "longest_test_run.mp4", out / "longest_test_run.png"
+    )
+    return {
+        "video of the longest late test run ([longest_test_run.mp4](longest_test_run.mp4))": (
+            f"{trial.name}, evaluation {k}, test run {j}; "
+            f"`mrbench video RUNS_DIR/{trial.name} --eval {k} --run {j}`"
+        )
+    }
+
+
 def report(exp: Experiment, out: Path) -> list[Path]:
     """Every file of one experiment's report into `out`."""
     out.mkdir(parents=True, exist_ok=True)
@@ -301,5 +320,6 @@ def report(exp: Experiment, out: Path) -> list[Path]:
     figures.fig9(exp, out)
     over = figures.overtakes(exp, out)
     chosen = figures.trajectories(exp, out)
+    chosen |= _video(exp, out)
     write(exp, out, table6, over, chosen)
     return sorted(out.iterdir())

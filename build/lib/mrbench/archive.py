@@ -1,0 +1,62 @@
+"""Keep finished trials in the repository: each complete trial's small files, copied into a
+folder laid out as runs/ (<experiment>/<condition>/seed=<k>/), so `mrbench report` reads
+it exactly as it reads a run store. Checkpoints and recordings stay behind (MBs each)."""
+
+from __future__ import annotations
+
+import filecmp
+import shutil
+from pathlib import Path
+from typing import Final
+
+from mrbench.errors import ConfigError
+from mrbench.runs import TrialFolder, atomic_write
+
+FILES: Final = ("config.yaml", "overrides.yaml", "meta.json", "train.csv", "eval.csv")
+FOLDERS: Final = ("trajectories",)
+
+
+def _same(src: Path, dst: Path) -> bool:
+    """Whether the archived copy dst already holds exactly src's small files."""
+    names = [*FILES, *(str(p.relative_to(src)) for d in FOLDERS for p in (src / d).rglob("*"))]
+    return all((dst / n).is_file() and filecmp.cmp(src / n, dst / n, False) for n in names)
+
+
+def archive(runs_dir: Path, dest: Path, replace: bool = False) -> list[tuple[str, str]]:
+    """Copy every complete trial under runs_dir into dest; returns (trial, what happened).
+    A trial already archived with other contents is refused unless `replace`."""
+    if not runs_dir.is_dir():
+        raise ConfigError(f"RUNS_DIR {runs_dir}: no such folder")
+    folders = sorted(m.parent for m in runs_dir.rglob("meta.json") if m.parent.name[:5] == "seed=")
+    trials = [(f, f.relative_to(runs_dir)) for f in folders]
+    done = [(f, rel) for f, rel in trials if TrialFolder(f).meta().get("status") == "complete"]
+    if not done:
+        raise ConfigError(f"RUNS_DIR {runs_dir}: no complete trial to archive")
+    # the archive's layout is <experiment>/<condition>/seed=<k>: keep the last three parts
+    out: list[tuple[str, str]] = []
+    clashes = []
+    for src, _ in done:
+        name = Path(*src.parts[-3:])
+        dst = dest / name
+        if dst.exists() and not _same(src, dst) and not replace:
+            clashes.append(str(name))
+        out.append((str(name), "unchanged" if dst.exists() and _same(src, dst) else "archived"))
+    if clashes:
+        raise ConfigError(
+            f"DEST {dest}: {', '.join(clashes)} already archived with other contents; "
+            "add --replace to overwrite"
+        )
+    for (src, _), (name, what) in zip(done, out, strict=True):
+        if what == "unchanged":
+            continue
+        dst = dest / name
+        if dst.exists():
+            shutil.rmtree(dst)
+        for file in FILES:
+            if (src / file).is_file():
+                atomic_write(dst / file, (src / file).read_bytes())
+        for folder in FOLDERS:
+            if (src / folder).is_dir():
+                shutil.copytree(src / folder, dst / folder)
+    skipped = [(str(Path(*f.parts[-3:])), "not complete, left out") for f, _ in trials]
+    return out + [s for s in skipped if s[0] not in {n for n, _ in out}]

@@ -1,0 +1,355 @@
+"""`mrbench bench`: what the paper experiment costs on this machine, measured on the real code.
+
+Every number comes from the modules a trial uses (the Q-network, the learner's update, the
+evaluator, the world's camera), timed with `threads` (1) torch threads per process, as each
+trial runs under the joblib launcher, alone and with every core running one. The
+projection multiplies the all-cores rates by the experiment's real step, update and
+evaluation counts.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import multiprocessing
+import os
+import resource
+import time
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from torch.utils.flop_counter import FlopCounterMode
+
+from mrbench.config import CAMERA_BACKENDS, PRECISIONS, compose
+from mrbench.env import MultiRobotEnv
+from mrbench.evaluate import Evaluator
+from mrbench.heap import keep_freed_memory
+from mrbench.learn.curriculum import stages
+from mrbench.learn.dqn import DQNAgent, Mode
+from mrbench.learn.group import LearnerGroup, update_all
+from mrbench.sim.world import images_of
+from mrbench.trial import evaluation_steps, together
+
+
+def _time(
+    fn: Callable[[], Any], repeat: int, warmup: int = 3, sync: Callable[[], Any] | None = None
+) -> float:
+    """Seconds per call, the best of five rounds of `repeat` calls (`sync`: wait for a
+    GPU's queue before reading the clock)."""
+    for _ in range(warmup):
+        fn()
+    best = float("inf")
+    for _ in range(5):  # the machine's timings vary by 10-30 % from moment to moment
+        if sync:
+            sync()
+        start = time.perf_counter()
+        for _ in range(repeat):
+            fn()
+        if sync:
+            sync()
+        best = min(best, (time.perf_counter() - start) / repeat)
+    return best
+
+
+def cpu(cfg: Any) -> dict[str, Any]:
+    """The CPU's model and the bf16 units torch can use (AMX tiles, AVX-512 BF16)."""
+    model, flags = "unknown", set()
+    with contextlib.suppress(OSError):
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            key, _, value = line.partition(":")
+            if key.strip() == "model name":
+                model = value.strip()
+            elif key.strip() == "flags":
+                flags = set(value.split())
+    return {
+        "model": model,
+        "amx_bf16": "amx_bf16" in flags,
+        "avx512_bf16": "avx512_bf16" in flags,
+        "precision": str(cfg.agent.precision),
+    }
+
+
+def matmul_peak(
+    dtype: torch.dtype, device: str = "cpu", sync: Callable[[], Any] | None = None
+) -> float:
+    """GFLOP/s of an n×n matmul on the device (n = 1024 on a CPU thread, 8192 on a GPU)."""
+    n = 1024 if device == "cpu" else 8192
+    a, b = (torch.randn(n, n, dtype=dtype, device=device) for _ in range(2))
+    return 2 * n**3 / _time(lambda: a @ b, 5, sync=sync) / 1e9
+
+
+def _agent(cfg: Any, seed: int = 0) -> DQNAgent:
+    """A learner of `cfg` whose replay memory holds a few batches of random transitions."""
+    agent = DQNAgent.from_config(cfg, np.random.default_rng(seed))
+    frame_shape = (int(cfg.camera.height), int(cfg.camera.width))
+    rng = np.random.default_rng(seed)
+    for t in range(int(cfg.agent.batch_size) * 4):
+        frame = rng.integers(0, 256, frame_shape, dtype=np.uint8)
+        action = int(rng.integers(agent.n_actions))
+        agent.replay.add(frame, action, 10.0, bool(t % 50 == 49), t == 0)
+    return agent
+
+
+def update_flops(cfg: Any) -> float:
+    agent = _agent(cfg)
+    with FlopCounterMode(display=False) as counter:
+        agent.update()
+    return counter.get_total_flops()
+
+
+def bench(steps: int = 150, overrides: list[str] | tuple[str, ...] = ()) -> dict[str, Any]:
+    """Every measurement, on the config `overrides` compose (e.g. device=cuda);
+    `steps` sets the length of the short trials."""
+
+    def conf(*extra: str) -> Any:
+        return compose([*overrides, *extra])
+
+    full = conf()
+    torch.set_num_threads(int(full.threads))
+    keep_freed_memory()  # as every trial does (trial.setup)
+    device = str(full.device)
+    sync = torch.cuda.synchronize if device.startswith("cuda") else None
+    cores = os.cpu_count() or 1
+    results: dict[str, Any] = {
+        "cores": cores,
+        "torch_threads": int(full.threads),
+        "device": device,
+        "overrides": list(overrides),
+        "cpu": cpu(full),
+    }
+    peak32, peak16 = (matmul_peak(t, device, sync) for t in (torch.float32, torch.bfloat16))
+    results["matmul_peak_gflops_per_core"] = {"fp32": peak32, "bf16": peak16}
+
+    # the DQN update: each precision, and three robots' updates together (per robot)
+    small = "agent.replay_capacity=1000"
+    cfg = conf(small)
+    flops = update_flops(cfg)
+    results["update_gflop"] = flops / 1e9
+    updates = {}
+    for precision in PRECISIONS:
+        agent = _agent(conf(small, f"agent.precision={precision}"))
+        updates[precision] = {"ms": 1e3 * _time(agent.update, 20, sync=sync)}
+    group = LearnerGroup([_agent(cfg, k) for k in range(3)])
+    updates["fp32_together_3"] = {"ms": 1e3 * _time(group.update, 5, sync=sync) / 3}
+    for name, row in updates.items():
+        seconds = row["ms"] / 1e3
+        row["gflops"] = flops / seconds / 1e9
+        row["of_peak"] = row["gflops"] / (peak16 if name == "bf16" else peak32)
+        row["speedup_vs_fp32"] = updates["fp32"]["ms"] / row["ms"]
+    results["update"] = updates
+
+    # acting and evaluation
+    agent = _agent(cfg)
+    runs = int(cfg.train.eval_runs)  # an evaluation's batch: one observation per test run
+    batch = np.zeros((runs, 2, int(cfg.camera.height), int(cfg.camera.width)), np.uint8)
+    results["greedy_forward_ms"] = {
+        f"batch_{n}": 1e3 * _time(lambda n=n: agent.greedy(batch[:n]), 50) for n in (1, runs)
+    }
+    agents = list(full.robots.agents)
+    learners = {a: _agent(full, i) for i, a in enumerate(agents)}
+    for learner in learners.values():  # a full trial's memory: every replay memory full
+        learner.replay.frames.fill(1)
+    evaluator = Evaluator(full, agents, int(full.train.eval_runs))
+    start = time.perf_counter()
+    rows, _ = evaluator.run(0, learners)
+    eval_s = time.perf_counter() - start
+    eval_steps = sum(r["steps"] for r in rows)
+    evaluator.close()
+    results["evaluation"] = {
+        "seconds": eval_s,
+        "test_run_steps": eval_steps,
+        "ms_per_test_step": 1e3 * eval_s / max(eval_steps, 1),
+    }
+
+    # the renderers: one world's step (3 images) and the evaluation's 10 worlds in one call
+    results["camera"] = {b: _camera(conf(f"camera={b}")) for b in CAMERA_BACKENDS}
+    reference = results["camera"]["pybullet"]["images_per_s"]
+    for row in results["camera"].values():
+        row["speedup_vs_pybullet"] = row["images_per_s"] / reference
+        row["speedup_vs_pybullet_10_worlds"] = row["images_per_s_10_worlds"] / reference
+
+    # short real trials: env steps per second with and without the updates, alone, on
+    # every core at once (as the joblib launcher runs trials), and one trial on two threads
+    results["trial_steps_per_s"] = trial_rates(list(overrides), steps, 1)
+    with ProcessPoolExecutor(cores, mp_context=multiprocessing.get_context("spawn")) as pool:
+        jobs = [pool.submit(trial_rates, list(overrides), steps, 1) for _ in range(cores)]
+        parallel = [job.result() for job in jobs]
+    results["trial_steps_per_s_all_cores"] = {
+        key: float(np.mean([p[key] for p in parallel])) for key in parallel[0]
+    }
+    one = trial_rates(list(overrides), steps, cores, ["3_robots_updates"])
+    torch.set_num_threads(int(full.threads))
+    results["launch"] = {
+        f"1_process_x_{cores}_threads_steps_per_s": one["3_robots_updates"],
+        f"{cores}_processes_x_1_thread_steps_per_s": sum(p["3_robots_updates"] for p in parallel),
+        "note": "three-robot training steps with updates per second, the whole machine",
+    }
+    results["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    results.update(project(results, cores, list(overrides)))
+    return results
+
+
+def trial_rates(
+    overrides: list[str], steps: int, threads: int, keys: list[str] | None = None
+) -> dict[str, float]:
+    """Steps per second of short real trials (1 and 3 robots, with and without updates)
+    and one evaluation's ms per test-run step, on `threads` torch threads. Top-level:
+    worker processes run it too."""
+    torch.set_num_threads(threads)
+    keep_freed_memory()
+    cfg = compose(overrides)
+    agents = list(cfg.robots.agents)
+    rates = {}
+    for present in (["slow"], agents):
+        for learn in (False, True):
+            key = f"{len(present)}_robots{'_updates' if learn else ''}"
+            if keys is None or key in keys:
+                rates[key] = _steps_per_s(cfg, present, learn, steps)
+    if keys is None:
+        learners = {a: _agent(cfg, i) for i, a in enumerate(agents)}
+        evaluator = Evaluator(cfg, agents, int(cfg.train.eval_runs))
+        start = time.perf_counter()
+        rows, _ = evaluator.run(0, learners)
+        rates["eval_ms_per_test_step"] = (
+            1e3 * (time.perf_counter() - start) / max(sum(r["steps"] for r in rows), 1)
+        )
+        evaluator.close()
+    return rates
+
+
+def _camera(cfg: Any) -> dict[str, float]:
+    """Images per second, alone and for 10 worlds at once, and one env step's cost."""
+    agents = list(cfg.robots.agents)
+    envs = [MultiRobotEnv(cfg, mode="train") for _ in range(int(cfg.train.eval_runs))]
+    for j, env in enumerate(envs):
+        env.reset(seed=j)
+    worlds = [env.world for env in envs]
+    per_world = _time(worlds[0].images, 100)
+    per_all = _time(lambda: images_of(worlds), 50)
+    rng, n_actions = np.random.default_rng(0), len(cfg.robots.actions)
+    step = _time(lambda: envs[0].step({a: int(rng.integers(n_actions)) for a in agents}), 100)
+    for env in envs:
+        env.close()
+    return {
+        "images_per_s": len(agents) / per_world,
+        "images_per_s_10_worlds": len(agents) * len(worlds) / per_all,
+        "ms_per_env_step": 1e3 * step,
+    }
+
+
+def _steps_per_s(cfg: Any, present: list[str], learn: bool, steps: int) -> float:
+    """A stage's loop as the trial runs it: act, step, remember, update (together where
+    `agent.update_together` says so)."""
+    env = MultiRobotEnv(cfg, mode="train", agents=present)
+    obs, _ = env.reset(seed=0)
+    learners = [_agent(cfg, i) for i in range(len(present))]
+    for learner in learners:
+        learner.learn_steps = int(cfg.agent.warmup)  # past the warm-up: ε-greedy and updates
+    group = together(cfg, learners)
+    start = time.perf_counter()
+    for _ in range(steps):
+        actions = {a: learners[i].act(obs[a], Mode.LEARNING) for i, a in enumerate(present)}
+        nxt, rewards, _, _, infos = env.step(actions)
+        if learn:
+            for i, a in enumerate(present):
+                hit = infos[a]["collision"] is not None
+                learners[i].remember(obs[a][0], actions[a], rewards[a], hit, hit)
+            update_all(learners, group)
+        obs = nxt
+    env.close()
+    return steps / (time.perf_counter() - start)
+
+
+def trial_seconds(c: Any, rates: dict[str, float], test_step_s: float) -> float:
+    """One trial of config `c` at the measured rates."""
+    seconds = 0.0
+    for stage in stages(c.curriculum, list(c.robots.agents), int(c.train.steps)):
+        n = len(stage.present)  # 1 (the slow robot alone) or all of them
+        step_s = 1 / rates[f"{n}_robots"]
+        update_s = (1 / rates[f"{n}_robots_updates"] - step_s) / n  # one robot's update
+        seconds += stage.steps * (step_s + update_s * len(stage.learning))
+    # evaluations: assume learned policies survive the whole test run (the costly case)
+    runs, steps = int(c.train.eval_runs), int(c.test.max_steps)
+    return seconds + len(evaluation_steps(c)) * runs * steps * test_step_s
+
+
+def project(results: dict[str, Any], cores: int, overrides: list[str]) -> dict[str, Any]:
+    """The paper experiment's wall time from the measured rates and its real job list."""
+    from mrbench.app import expand  # the jobs `mrbench run +experiment=curriculum` launches
+
+    rates = results["trial_steps_per_s_all_cores"]  # every core busy, as under joblib
+    test_step_s = rates["eval_ms_per_test_step"] / 1e3
+    jobs = [compose(j) for j in expand([*overrides, "+experiment=curriculum"], multirun=False)]
+    per_job = [(str(c.curriculum.name), trial_seconds(c, rates, test_step_s)) for c in jobs]
+    per_trial = dict(per_job)
+    total = sum(s for _, s in per_job) / cores  # joblib: one trial per core
+    return {
+        "projected_trial_s": per_trial,
+        "projected_full_experiment_s": total,
+        "assumptions": (
+            f"{len(jobs)} trials on {cores} processes of one thread (joblib), perfectly packed; "
+            f"rates measured with {cores} short trials running at once; every test run lasts "
+            f"the full {int(jobs[0].test.max_steps)} steps; update cost = measured difference "
+            "between short trials with and without updates; measured on this machine now"
+        ),
+    }
+
+
+def table(results: dict[str, Any]) -> str:
+    """The terminal view of `bench`'s results."""
+    u = results["update"]
+    info = results["cpu"]
+    lines = [
+        f"cpu: {info['model']} (AMX bf16: {info['amx_bf16']}, AVX-512 BF16: "
+        f"{info['avx512_bf16']}); agent.precision={info['precision']}, device={results['device']}",
+        f"matmul peak per core: fp32 {results['matmul_peak_gflops_per_core']['fp32']:.0f} GFLOP/s, "
+        f"bf16 {results['matmul_peak_gflops_per_core']['bf16']:.0f} GFLOP/s",
+        f"DQN update ({results['update_gflop']:.2f} GFLOP):",
+    ]
+    for name, row in u.items():
+        lines.append(
+            f"  {name:15s} {row['ms']:7.2f} ms  {row['gflops']:6.1f} GFLOP/s  "
+            f"{100 * row['of_peak']:5.1f} % of peak  ×{row['speedup_vs_fp32']:.2f} vs fp32"
+        )
+    greedy = ", ".join(
+        f"batch {k.removeprefix('batch_')} {ms:.2f} ms"
+        for k, ms in results["greedy_forward_ms"].items()
+    )
+    lines.append(f"greedy forward: {greedy}")
+    e = results["evaluation"]
+    lines.append(
+        f"one evaluation (10 test runs, {e['test_run_steps']} steps): {e['seconds']:.1f} s"
+    )
+    for name, c in results["camera"].items():
+        lines.append(
+            f"camera {name:8s}: {c['images_per_s']:6.0f} images/s "
+            f"(×{c['speedup_vs_pybullet']:.1f}), "
+            f"10 worlds at once {c['images_per_s_10_worlds']:6.0f} images/s "
+            f"(×{c['speedup_vs_pybullet_10_worlds']:.1f}); env step {c['ms_per_env_step']:.2f} ms"
+        )
+    alone, busy = results["trial_steps_per_s"], results["trial_steps_per_s_all_cores"]
+    lines.append(f"short trials (one process alone / one of {results['cores']} at once):")
+    for name, rate in alone.items():
+        unit = "ms per test-run step" if name.startswith("eval") else "steps/s"
+        lines.append(f"  {name:22s} {rate:8.2f} / {busy[name]:8.2f} {unit}")
+    launch = results["launch"]
+    lines.append(
+        "three-robot training steps/s of the whole machine: "
+        + ", ".join(
+            f"{k.removesuffix('_steps_per_s')} {v:.1f}" for k, v in launch.items() if k != "note"
+        )
+    )
+    lines.append(
+        f"peak RSS (3 full replay memories, 10 test worlds): {results['peak_rss_mb']:.0f} MB"
+    )
+    for name, s in results["projected_trial_s"].items():
+        lines.append(f"projected trial ({name}): {s / 60:.0f} min")
+    lines.append(
+        f"projected_full_experiment_s: {results['projected_full_experiment_s']:.0f} "
+        f"({results['projected_full_experiment_s'] / 3600:.1f} h)"
+    )
+    lines.append(f"assumptions: {results['assumptions']}")
+    return "\n".join(lines)

@@ -1,0 +1,221 @@
+"""The `mrbench` command line: a typer app with one line of help per command."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from mrbench.errors import ConfigError
+
+app = typer.Typer(
+    help="mrbench: three camera-driven DQN robots in a ring corridor, with and without curriculum.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+
+
+def fail(message: str) -> typer.Exit:
+    """Bad input: one line on stderr, exit code 2, no traceback."""
+    typer.echo(f"mrbench: error: {message}", err=True)
+    return typer.Exit(code=2)
+
+
+@app.callback()
+def main() -> None:
+    """mrbench: three camera-driven DQN robots in a ring corridor, with and without curriculum."""
+
+
+@app.command(
+    context_settings={
+        "allow_extra_args": True,
+        "ignore_unknown_options": True,
+        "help_option_names": [],
+    },
+    add_help_option=False,
+)
+def run(ctx: typer.Context) -> None:
+    """Run trials with Hydra: `+experiment=curriculum` is the paper; any Hydra flag works."""
+    from mrbench.app import check_args
+    from mrbench.app import main as hydra_main
+    from mrbench.runs import ConfigMismatch
+
+    args = list(ctx.args)
+    try:
+        check_args(args)
+    except (ConfigError, ConfigMismatch) as err:
+        raise fail(str(err)) from None
+    sys.argv = ["mrbench run", *args]
+    hydra_main()
+
+
+@app.command(name="ls")
+def list_runs(
+    runs_dir: Annotated[Path, typer.Argument(help="the run store to list")] = Path("runs"),
+) -> None:
+    """List every trial under RUNS_DIR: status, steps, last evaluation, age."""
+    from mrbench.progress import format_table
+    from mrbench.runs import list_trials
+
+    if not runs_dir.is_dir():
+        raise fail(f"RUNS_DIR {runs_dir}: no such folder")
+    rows = list_trials(runs_dir)
+    if not rows:
+        typer.echo(f"no trials under {runs_dir}")
+        return
+    header = ("trial", "status", "steps", "last eval (mean test steps)", "age")
+    typer.echo(format_table(header, rows))
+
+
+@app.command()
+def report(
+    runs_dirs: Annotated[
+        list[Path] | None, typer.Argument(help="run stores or experiment folders (default: runs)")
+    ] = None,
+    out: Annotated[
+        Path, typer.Option(help="where the report goes, one folder per experiment")
+    ] = Path("reports"),
+) -> None:
+    """Regenerate the paper's figures and a summary with statistics from run folders."""
+    from mrbench.report.aggregate import ReportError, load
+    from mrbench.report.summary import report as write_report
+
+    try:
+        experiments = load(runs_dirs or [Path("runs")])
+    except ReportError as err:
+        raise fail(str(err)) from None
+    for name, exp in sorted(experiments.items()):
+        if not exp.conditions:
+            typer.echo(f"{name}: no complete trial, skipped", err=True)
+            continue
+        for path in write_report(exp, out / name):
+            typer.echo(str(path))
+
+
+@app.command(name="archive")
+def archive_trials(
+    runs_dir: Annotated[Path, typer.Argument(help="a run store or experiment folder")],
+    dest: Annotated[Path, typer.Argument(help="the archive (committed), e.g. results")],
+    replace: Annotated[
+        bool, typer.Option(help="overwrite trials already archived with other contents")
+    ] = False,
+) -> None:
+    """Copy each complete trial's small files (tables, config, meta, traces) into DEST."""
+    from mrbench.archive import archive
+
+    try:
+        rows = archive(runs_dir, dest, replace)
+    except ConfigError as err:
+        raise fail(str(err)) from None
+    for name, what in rows:
+        typer.echo(f"{name}: {what}")
+
+
+@app.command()
+def view(
+    run_dir: Annotated[
+        Path, typer.Argument(help="a trial folder (runs/<experiment>/<condition>/seed=<k>)")
+    ],
+    web: Annotated[
+        bool, typer.Option(help="serve the web viewer (for a machine without a display)")
+    ] = False,
+    save: Annotated[
+        Path | None, typer.Option(help="write recording and blueprint to one .rrd instead")
+    ] = None,
+) -> None:
+    """Open a trial's recording in the rerun viewer, laid out for it (analytics off)."""
+    import subprocess
+    import tempfile
+
+    import yaml
+
+    from mrbench.record import RECORDING, disable_analytics, rerun_command, save_blueprint
+
+    recording = run_dir / RECORDING
+    if not recording.is_file():
+        raise fail(f"RUN_DIR {run_dir}: no {RECORDING} (is it a trial folder of `mrbench run`?)")
+    agents = list(yaml.safe_load((run_dir / "config.yaml").read_text())["robots"]["agents"])
+    with tempfile.TemporaryDirectory() as tmp:
+        layout = save_blueprint(Path(tmp) / "mrbench.rbl", agents)
+        if save is not None:
+            if save.suffix != ".rrd":
+                raise fail(f"--save {save}: must end in .rrd")
+            save.parent.mkdir(parents=True, exist_ok=True)
+            command = [
+                rerun_command(),
+                "rrd",
+                "merge",
+                str(recording),
+                str(layout),
+                "-o",
+                str(save),
+            ]
+            subprocess.run(command, check=True, capture_output=True)
+            typer.echo(str(save))
+            return
+        disable_analytics()
+        command = [rerun_command(), *(["--web-viewer"] if web else []), str(recording), str(layout)]
+        code = subprocess.run(command, check=False).returncode
+    if code:
+        raise typer.Exit(code)
+
+
+@app.command()
+def bench(
+    overrides: Annotated[
+        list[str] | None,
+        typer.Argument(help="Hydra overrides of the measured config, e.g. device=cuda"),
+    ] = None,
+    json_out: Annotated[
+        Path | None, typer.Option("--json", help="also write the results as JSON")
+    ] = None,
+    steps: Annotated[int, typer.Option(help="steps of each short trial")] = 150,
+) -> None:
+    """Measure update, acting, evaluation, camera, short trials; project the paper's cost."""
+    import json
+
+    from mrbench.bench import bench as run_bench
+    from mrbench.bench import table
+
+    try:
+        results = run_bench(steps, overrides or [])
+    except ConfigError as err:
+        raise fail(str(err)) from None
+    typer.echo(table(results))
+    if json_out is not None:
+        json_out.parent.mkdir(parents=True, exist_ok=True)
+        json_out.write_text(json.dumps(results, indent=2, sort_keys=True) + "\n")
+
+
+@app.command()
+def arena(
+    overrides: Annotated[
+        list[str] | None, typer.Argument(help="Hydra overrides, e.g. arena=oval robots=equal")
+    ] = None,
+    out: Annotated[Path, typer.Option(help="picture to write (.png, .svg, .pdf)")] = Path(
+        "reports/arena.png"
+    ),
+    seed: Annotated[int, typer.Option(help="seed of the start-point draw and jitter")] = 0,
+) -> None:
+    """Draw the world: arena, robots, sensor rays and each robot's camera image."""
+    from mrbench.draw import draw_arena
+    from mrbench.env import make_env
+
+    try:
+        env = make_env(overrides)
+    except ConfigError as err:
+        raise fail(str(err)) from None
+    try:
+        path = draw_arena(env, seed, out)
+    except ValueError as err:  # matplotlib: an extension it cannot write
+        raise fail(f"--out {out}: {err}") from None
+    finally:
+        env.close()
+    typer.echo(str(path))
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(app())

@@ -1,0 +1,11 @@
+# §3.1, §4.1: forward camera, 120° horizontal FOV, 48 × 27, three values. Mount: SPEC §2.
+backend: pybullet     # the reference: pybullet's tiny renderer
+width: 48
+height: 27
+hfov_deg: 120.0       # horizontal; pybullet's fov is vertical and is converted
+mount_height: 0.30    # m above the floor
+mount_gap: 0.005      # m outside the robot's front surface (a camera inside a body sees it)
+pitch_deg: 15.0       # down
+near: 0.01            # m
+far: 6.0              # m
+pixels: {road: 255, robot: 127, other: 0}

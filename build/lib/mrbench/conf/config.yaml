@@ -1,0 +1,54 @@
+# mrbench primary config: `mrbench run [OVERRIDES…]` composes it with Hydra; each group
+# below is one axis of variation (SPEC §3). Experiments (conf/experiment/) are diffs on it.
+defaults:
+  - arena: ring
+  - robots: paper
+  - reward: paper
+  - camera: raycast    # camera=pybullet: the reference renderer (≥ 99.5 % the same pixels, 4–20× slower)
+  - agent: dqn
+  - curriculum: none
+  - _self_
+  - override hydra/launcher: joblib   # n_jobs -1: one trial process per core
+
+seed: 0
+device: cpu       # torch device of the learners: cpu or cuda
+threads: 1        # torch threads per trial (one trial per core beats one trial on two)
+
+train:
+  steps: 30000    # SPEC §2: three-robot training steps (curriculum stage 1 comes on top)
+  window: 500     # §4.2: training metrics per this many steps (Fig. 6)
+  eval_every: 500 # §4.1: after the warm-up and then every this many steps, an evaluation
+  eval_runs: 10   # §4.1: test runs per evaluation
+
+# The test run of §4.1 (SPEC §2 for the jitter).
+test:
+  max_steps: 500          # a test run ends at the first collision or after this many steps
+  jitter_xy: 0.02         # m, uniform ±, applied to each start point
+  jitter_yaw_deg: 3.0     # deg, uniform ±
+
+# Where and how trials are stored (runs/<experiment>/<condition>/seed=<k>/). Not part of
+# a trial's identity: changing these never makes a folder's config differ.
+run:
+  experiment: default     # experiment files set their own name
+  dir: runs
+  checkpoint_every: 2500  # steps; a multiple of train.window
+  fresh: false            # true: start an existing trial folder over
+  progress_every: 10.0    # seconds between progress lines (only on a terminal)
+  record_every: 10        # recording.rrd: every n-th training step (0: no recording)
+
+hydra:
+  job:
+    chdir: false
+  run:
+    dir: outputs/${run.experiment}/${now:%Y-%m-%d_%H-%M-%S}
+  sweep:
+    dir: outputs/multirun/${run.experiment}/${now:%Y-%m-%d_%H-%M-%S}
+    subdir: ${hydra.job.num}
+  callbacks:
+    summary:
+      _target_: mrbench.progress.SweepSummary
+  help:
+    app_name: mrbench run
+    header: |
+      mrbench run: train and evaluate trials (one seed of one condition each) into runs/.
+      The paper: `mrbench run +experiment=curriculum`; a quick look: `+experiment=smoke`.

@@ -1,0 +1,443 @@
+"""Compose `conf/` with Hydra and check it against typed schemas, with one-line errors.
+
+Every bad value is refused here, before a world is built or anything is written, with a
+`ConfigError` that names the key, the value and what is allowed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Final
+
+from hydra import compose as hydra_compose
+from hydra import initialize_config_dir
+from hydra.errors import HydraException
+from omegaconf import MISSING, DictConfig, OmegaConf, open_dict
+from omegaconf.errors import OmegaConfBaseException
+
+from mrbench.errors import ConfigError
+from mrbench.learn.curriculum import stages
+from mrbench.sim.arena import START_POINTS
+
+CONF_DIR: Final[Path] = Path(__file__).resolve().parent / "conf"  # shipped in the wheel
+
+
+# --- schemas: types and the set of allowed keys (the values live in conf/ only) --------
+
+
+@dataclass
+class ArenaCfg:
+    kind: str = MISSING
+    outer_length: float = MISSING
+    outer_width: float = MISSING
+    island_length: float = MISSING
+    island_width: float = MISSING
+    wall_height: float = MISSING
+    wall_thickness: float = MISSING
+    origin: float = MISSING
+
+
+@dataclass
+class NoiseCfg:
+    translation: float = MISSING
+    rotation_deg: float = MISSING
+
+
+@dataclass
+class SensorsCfg:
+    count: int = MISSING
+    range: float = MISSING
+
+
+@dataclass
+class RestartCfg:
+    backup: float = MISSING
+    rotate_deg: float = MISSING
+
+
+@dataclass
+class RobotsCfg:
+    diameter: float = MISSING
+    height: float = MISSING
+    agents: dict[str, float] = field(default_factory=dict)
+    actions: list[list[float]] = field(default_factory=list)
+    noise: NoiseCfg = field(default_factory=NoiseCfg)
+    sensors: SensorsCfg = field(default_factory=SensorsCfg)
+    restart: RestartCfg = field(default_factory=RestartCfg)
+
+
+@dataclass
+class ProfitSharingCfg:
+    k: int = MISSING
+    beta: float = MISSING
+
+
+@dataclass
+class RewardCfg:
+    far_distance: float = MISSING
+    far_by_action: list[float] = field(default_factory=list)
+    collision: float = MISSING
+    otherwise: float = MISSING
+    profit_sharing: ProfitSharingCfg = field(default_factory=ProfitSharingCfg)
+
+
+@dataclass
+class CameraPixelsCfg:
+    road: int = MISSING
+    robot: int = MISSING
+    other: int = MISSING
+
+
+@dataclass
+class CameraCfg:
+    backend: str = MISSING
+    width: int = MISSING
+    height: int = MISSING
+    hfov_deg: float = MISSING
+    mount_height: float = MISSING
+    mount_gap: float = MISSING
+    pitch_deg: float = MISSING
+    near: float = MISSING
+    far: float = MISSING
+    pixels: CameraPixelsCfg = field(default_factory=CameraPixelsCfg)
+
+
+@dataclass
+class EpsilonCfg:
+    start: float = MISSING
+    end: float = MISSING
+    steps: int = MISSING
+
+
+@dataclass
+class OptimizerCfg:
+    lr: float = MISSING
+    alpha: float = MISSING
+    momentum: float = MISSING
+    eps: float = MISSING
+
+
+@dataclass
+class NetworkCfg:
+    filters: int = MISSING
+    kernel: int = MISSING
+    pool: int = MISSING
+    hidden: int = MISSING
+
+
+@dataclass
+class AgentCfg:
+    gamma: float = MISSING
+    target_update: int = MISSING
+    batch_size: int = MISSING
+    replay_capacity: int = MISSING
+    warmup: int = MISSING
+    precision: str = MISSING
+    update_together: str = MISSING
+    epsilon: EpsilonCfg = field(default_factory=EpsilonCfg)
+    optimizer: OptimizerCfg = field(default_factory=OptimizerCfg)
+    network: NetworkCfg = field(default_factory=NetworkCfg)
+
+
+@dataclass
+class StageCfg:
+    name: str = MISSING
+    steps: int | None = None
+    present: list[str] | None = None
+    learning: list[str] | None = None
+
+
+@dataclass
+class CurriculumCfg:
+    name: str = MISSING
+    scale: float = MISSING
+    stages: list[StageCfg] = field(default_factory=list)
+
+
+@dataclass
+class TrainCfg:
+    steps: int = MISSING
+    window: int = MISSING
+    eval_every: int = MISSING
+    eval_runs: int = MISSING
+
+
+@dataclass
+class TestCfg:
+    max_steps: int = MISSING
+    jitter_xy: float = MISSING
+    jitter_yaw_deg: float = MISSING
+
+
+@dataclass
+class RunCfg:
+    experiment: str = MISSING
+    dir: str = MISSING
+    checkpoint_every: int = MISSING
+    fresh: bool = MISSING
+    progress_every: float = MISSING
+    record_every: int = MISSING
+
+
+SCHEMAS: Final[dict[str, type]] = {
+    "arena": ArenaCfg,
+    "robots": RobotsCfg,
+    "reward": RewardCfg,
+    "camera": CameraCfg,
+    "agent": AgentCfg,
+    "curriculum": CurriculumCfg,
+    "train": TrainCfg,
+    "test": TestCfg,
+    "run": RunCfg,
+}
+DEVICES: Final = ("cpu", "cuda")
+TOGETHER: Final = ("auto", "true", "false")  # agent.update_together; auto: on CUDA only
+PRECISIONS: Final = ("fp32", "bf16")
+ARENA_KINDS: Final = ("ring", "oval")
+CAMERA_BACKENDS: Final = ("pybullet", "raycast")
+
+
+# --- composition -----------------------------------------------------------------------
+
+
+def group_options(group: str) -> list[str]:
+    """The options a user may pick for a config group (files starting with `_` are parts)."""
+    return sorted(p.stem for p in (CONF_DIR / group).glob("*.yaml") if not p.stem.startswith("_"))
+
+
+def _check_group_choices(overrides: list[str]) -> None:
+    for item in overrides:
+        key, sep, value = item.lstrip("+~").partition("=")
+        if not sep or "." in key or "/" in key or not (CONF_DIR / key).is_dir():
+            continue
+        allowed = group_options(key)
+        if value not in allowed:
+            raise ConfigError(f"{key}: unknown option {value!r}; allowed: {', '.join(allowed)}")
+
+
+def compose(overrides: list[str] | None = None, hydra: bool = False) -> DictConfig:
+    """Compose `conf/config.yaml` with Hydra's compose API, then validate it.
+
+    `hydra=True` keeps Hydra's own node (launcher, sweeper, mode) in the result.
+    """
+    overrides = list(overrides or [])
+    _check_group_choices(overrides)
+    try:
+        with initialize_config_dir(config_dir=str(CONF_DIR), version_base=None):
+            cfg = hydra_compose(
+                config_name="config", overrides=overrides, return_hydra_config=hydra
+            )
+    except (HydraException, OmegaConfBaseException) as err:
+        raise ConfigError(_first_line(err)) from None
+    return validate(cfg)
+
+
+def _first_line(err: BaseException | None) -> str:
+    """Hydra nests its messages; join the first line of each cause into one line."""
+    lines: list[str] = []
+    while err is not None:
+        text = [t.strip() for t in str(err).strip().splitlines() if t.strip()]
+        line = text[0].rstrip(".") if text else type(err).__name__
+        if line.endswith(":") and len(text) > 1:  # "… while composing config:" + the cause
+            line = f"{line} {text[1]}"
+        if line not in lines:
+            lines.append(line)
+        err = err.__cause__
+    return ": ".join(lines)
+
+
+# --- validation ------------------------------------------------------------------------
+
+
+def validate(cfg: DictConfig) -> DictConfig:
+    """Type-check each section against its schema and the world's geometry; return cfg."""
+    for name, schema in SCHEMAS.items():
+        if name not in cfg:
+            continue
+        try:
+            typed = OmegaConf.merge(OmegaConf.structured(schema), cfg[name])
+        except OmegaConfBaseException as err:
+            key = f"{name}.{err.full_key}" if getattr(err, "full_key", None) else name
+            raise ConfigError(f"{key}: {_first_line(err)}") from None
+        with open_dict(cfg):
+            cfg[name] = typed
+    seed = cfg.get("seed", 0)
+    _require(isinstance(seed, int) and not isinstance(seed, bool), "seed", seed, "an integer")
+    _check_arena(cfg.arena, cfg.robots.diameter)
+    _check_robots(cfg.robots)
+    _check_reward(cfg.reward, len(cfg.robots.actions))
+    _check_camera(cfg.camera)
+    if cfg.camera.backend == "raycast":  # its 2.5-D model: the camera below every top
+        top = min(float(cfg.robots.height), float(cfg.arena.wall_height))
+        _require(
+            cfg.camera.mount_height < top,
+            "camera.mount_height",
+            cfg.camera.mount_height,
+            f"< {top} (robots.height, arena.wall_height) with camera.backend=raycast; "
+            "camera=pybullet renders any mount",
+        )
+    _check_test(cfg.test)
+    _check_agent(cfg.agent)
+    _check_train(cfg.train)
+    if "run" in cfg:
+        _check_run(cfg.run, int(cfg.train.window))
+    _require(str(cfg.device).split(":")[0] in DEVICES, "device", cfg.device, f"one of {DEVICES}")
+    if str(cfg.device).startswith("cuda"):
+        import torch
+
+        _require(
+            torch.cuda.is_available(), "device", cfg.device, "cpu here (torch sees no CUDA device)"
+        )
+    threads = cfg.get("threads", 1)
+    _require(isinstance(threads, int) and threads >= 1, "threads", threads, "an integer >= 1")
+    stages(cfg.curriculum, list(cfg.robots.agents), int(cfg.train.steps))
+    return cfg
+
+
+def _require(ok: bool, key: str, value: Any, allowed: str) -> None:
+    if not ok:
+        raise ConfigError(f"{key}={value!r} is not allowed: {allowed}")
+
+
+def _positive(section: Any, prefix: str, *keys: str) -> None:
+    for key in keys:
+        value = section[key]
+        _require(value > 0 and math.isfinite(value), f"{prefix}.{key}", value, "must be > 0")
+
+
+def _check_arena(arena: Any, diameter: float) -> None:
+    _require(arena.kind in ARENA_KINDS, "arena.kind", arena.kind, f"one of {ARENA_KINDS}")
+    _positive(arena, "arena", "outer_length", "outer_width", "island_length", "island_width")
+    _positive(arena, "arena", "wall_height", "wall_thickness")
+    min_width = 2 * diameter
+    for axis in ("length", "width"):
+        outer, island = arena[f"outer_{axis}"], arena[f"island_{axis}"]
+        _require(
+            island < outer,
+            f"arena.island_{axis}",
+            island,
+            f"the island must lie inside the outer wall: < arena.outer_{axis}={outer}",
+        )
+        corridor = (outer - island) / 2
+        _require(
+            corridor >= min_width - 1e-12,
+            f"arena.island_{axis}",
+            island,
+            f"the corridor ({corridor:.3f} m) must be at least 2 robot diameters "
+            f"({min_width:.2f} m): <= {outer - 2 * min_width:.3f}",
+        )
+    if arena.kind == "oval":
+        straight = arena.outer_length - arena.outer_width
+        _require(straight >= 0, "arena.outer_length", arena.outer_length, ">= arena.outer_width")
+        island_straight = arena.island_length - arena.island_width
+        _require(
+            abs(island_straight - straight) < 1e-9,
+            "arena.island_length",
+            arena.island_length,
+            f"an oval's stadiums are concentric: island_width + {straight:.3f} "
+            f"= {arena.island_width + straight:.3f}",
+        )
+
+
+def _check_robots(robots: Any) -> None:
+    _positive(robots, "robots", "diameter", "height")
+    _require(
+        1 <= len(robots.agents) <= START_POINTS,
+        "robots.agents",
+        dict(robots.agents),
+        f"1 to {START_POINTS} agents (Fig. 5 has {START_POINTS} start points)",
+    )
+    for name, speed in robots.agents.items():
+        _require(0 < speed <= 1, f"robots.agents.{name}", speed, "a speed factor in (0, 1]")
+    _require(len(robots.actions) >= 1, "robots.actions", robots.actions, "at least one action")
+    for i, action in enumerate(robots.actions):
+        _require(len(action) == 3, f"robots.actions.{i}", list(action), "[forward, left, deg]")
+    for key in ("translation", "rotation_deg"):
+        value = robots.noise[key]
+        _require(value >= 0, f"robots.noise.{key}", value, ">= 0 (0 turns it off)")
+    _require(robots.sensors.count >= 1, "robots.sensors.count", robots.sensors.count, ">= 1")
+    _positive(robots.sensors, "robots.sensors", "range")
+    _require(robots.restart.backup >= 0, "robots.restart.backup", robots.restart.backup, ">= 0")
+
+
+def _check_reward(reward: Any, n_actions: int) -> None:
+    _require(
+        len(reward.far_by_action) == n_actions,
+        "reward.far_by_action",
+        list(reward.far_by_action),
+        f"one reward per action ({n_actions})",
+    )
+    _positive(reward, "reward", "far_distance")
+    ps = reward.profit_sharing
+    _require(ps.k >= 0, "reward.profit_sharing.k", ps.k, "an integer >= 0")
+    _require(0 <= ps.beta < 1, "reward.profit_sharing.beta", ps.beta, "in [0, 1)")
+
+
+def _check_camera(camera: Any) -> None:
+    _require(
+        camera.backend in CAMERA_BACKENDS, "camera.backend", camera.backend, str(CAMERA_BACKENDS)
+    )
+    _positive(camera, "camera", "width", "height", "mount_height", "near", "far")
+    _require(0 < camera.hfov_deg < 180, "camera.hfov_deg", camera.hfov_deg, "in (0, 180)")
+    _require(camera.mount_gap > 0, "camera.mount_gap", camera.mount_gap, "> 0 (outside the body)")
+    for key in ("road", "robot", "other"):
+        value = camera.pixels[key]
+        _require(0 <= value <= 255, f"camera.pixels.{key}", value, "in [0, 255]")
+
+
+def _check_test(test: Any) -> None:
+    _require(test.max_steps >= 1, "test.max_steps", test.max_steps, ">= 1")
+    _require(test.jitter_xy >= 0, "test.jitter_xy", test.jitter_xy, ">= 0")
+    _require(test.jitter_yaw_deg >= 0, "test.jitter_yaw_deg", test.jitter_yaw_deg, ">= 0")
+
+
+def _check_agent(agent: Any) -> None:
+    _require(0 <= agent.gamma < 1, "agent.gamma", agent.gamma, "in [0, 1)")
+    for key in ("target_update", "batch_size", "replay_capacity"):
+        _require(agent[key] >= 1, f"agent.{key}", agent[key], "an integer >= 1")
+    _require(agent.replay_capacity >= 2, "agent.replay_capacity", agent.replay_capacity, ">= 2")
+    _require(agent.warmup >= 1, "agent.warmup", agent.warmup, "an integer >= 1")
+    _require(
+        agent.precision in PRECISIONS, "agent.precision", agent.precision, f"one of {PRECISIONS}"
+    )
+    agent.update_together = str(agent.update_together).lower()  # a YAML bool arrives "True"
+    _require(
+        agent.update_together in TOGETHER,
+        "agent.update_together",
+        agent.update_together,
+        f"one of {TOGETHER}",
+    )
+    eps = agent.epsilon
+    for key in ("start", "end"):
+        _require(0 <= eps[key] <= 1, f"agent.epsilon.{key}", eps[key], "a probability in [0, 1]")
+    _require(eps.steps >= 1, "agent.epsilon.steps", eps.steps, "an integer >= 1")
+    opt = agent.optimizer
+    _positive(opt, "agent.optimizer", "lr", "eps")
+    _require(0 <= opt.alpha < 1, "agent.optimizer.alpha", opt.alpha, "in [0, 1)")
+    _require(opt.momentum >= 0, "agent.optimizer.momentum", opt.momentum, ">= 0")
+    for key in ("filters", "kernel", "pool", "hidden"):
+        _require(agent.network[key] >= 1, f"agent.network.{key}", agent.network[key], ">= 1")
+
+
+def _check_train(train: Any) -> None:
+    for key in ("steps", "window", "eval_every", "eval_runs"):
+        _require(train[key] >= 1, f"train.{key}", train[key], "an integer >= 1")
+
+
+def _check_run(run: Any, window: int) -> None:
+    every = run.checkpoint_every
+    _require(
+        every >= 1 and every % window == 0,
+        "run.checkpoint_every",
+        every,
+        f"a positive multiple of train.window={window}",
+    )
+    _require(run.record_every >= 0, "run.record_every", run.record_every, ">= 0 (0: no recording)")
+    _require(
+        "/" not in run.experiment and run.experiment not in ("", ".", ".."),
+        "run.experiment",
+        run.experiment,
+        "a folder name",
+    )

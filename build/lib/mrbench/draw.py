@@ -1,0 +1,113 @@
+"""`mrbench arena`: a top-down picture of the world beside each robot's camera image.
+
+Drawn from the same objects the simulator uses (the arena's wall shapes, the world's
+poses, sensors and images), so what the picture shows is what the robots live in.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+from matplotlib.patches import Circle, Polygon, Rectangle
+
+from mrbench.env import MultiRobotEnv
+from mrbench.sim.arena import Arena, Box
+
+ROBOT_COLOURS = ("tab:orange", "tab:blue", "tab:green", "tab:red", "tab:purple")
+
+
+def _box_patch(b: Box, **style: Any) -> Polygon:
+    return Polygon(b.corners(), **style)
+
+
+def draw_corridor(ax: plt.Axes, arena: Arena) -> None:
+    """Road, walls, centre line and start points of `arena`, from above."""
+    (ax_, ay), t = arena.outer, arena.wall_thickness
+    ax.add_patch(Rectangle((-ax_ - t, -ay - t), 2 * (ax_ + t), 2 * (ay + t), color="0.85", lw=0))
+    for plate in arena.road_plates():
+        ax.add_patch(_box_patch(plate, color="white", lw=0))
+    boxes, cylinders = arena.wall_shapes()
+    for b in boxes:
+        ax.add_patch(_box_patch(b, color="black", lw=0))
+    for c in cylinders:
+        ax.add_patch(Circle((c.x, c.y), c.radius, color="black", lw=0))
+    centre = arena.centre_vertices
+    ax.plot(centre[:, 0], centre[:, 1], ls="--", lw=0.8, color="0.5", label="centre line")
+    for k, (x, y, yaw) in enumerate(arena.start_poses()):
+        ax.annotate(
+            "",
+            (x + 0.18 * math.cos(yaw), y + 0.18 * math.sin(yaw)),
+            (x, y),
+            arrowprops={"arrowstyle": "->", "color": "0.4", "lw": 1.2},
+        )
+        ax.text(x, y + 0.16, f"start {k}", ha="center", fontsize=7, color="0.3")
+
+
+def _draw_robots(ax: plt.Axes, env: MultiRobotEnv, infos: dict[str, dict]) -> None:
+    world = env.world
+    for i, agent in enumerate(env.possible_agents):
+        x, y, yaw = world.poses[i]
+        colour = ROBOT_COLOURS[i % len(ROBOT_COLOURS)]
+        for angle, reading in zip(world.sensor_angles, infos[agent]["sensors"], strict=True):
+            a = yaw + angle
+            r0, r1 = world.radius, world.radius + reading
+            ax.plot(
+                [x + r0 * math.cos(a), x + r1 * math.cos(a)],
+                [y + r0 * math.sin(a), y + r1 * math.sin(a)],
+                color=colour,
+                lw=0.6,
+                alpha=0.7,
+            )
+        ax.add_patch(Circle((x, y), world.radius, color=colour, alpha=0.9, lw=0))
+        ax.plot(
+            [x, x + world.radius * math.cos(yaw)],
+            [y, y + world.radius * math.sin(yaw)],
+            color="black",
+            lw=1.5,
+        )
+        speed = env.cfg.robots.agents[agent]
+        ax.text(x, y - world.radius - 0.08, f"{agent} (×{speed:g})", ha="center", fontsize=8)
+
+
+def draw_arena(env: MultiRobotEnv, seed: int, out: Path) -> Path:
+    """Reset `env` with `seed`, draw it, write `out` (PNG or any format matplotlib knows)."""
+    obs, infos = env.reset(seed=seed)
+    n = len(env.possible_agents)
+    fig = plt.figure(figsize=(11, max(4.2, 1.6 * n)), constrained_layout=True)
+    grid = fig.add_gridspec(n, 2, width_ratios=[2.2, 1])
+    top = fig.add_subplot(grid[:, 0])
+    draw_corridor(top, env.arena)
+    _draw_robots(top, env, infos)
+    (ox, oy), t = env.arena.outer, env.arena.wall_thickness
+    top.set(
+        xlim=(-ox - t - 0.05, ox + t + 0.05),
+        ylim=(-oy - t - 0.05, oy + t + 0.05),
+        aspect="equal",
+        xlabel="x (m)",
+        ylabel="y (m)",
+    )
+    cfg = env.cfg
+    top.set_title(
+        f"arena={cfg.arena.kind}: corridor {env.arena.corridor_width:.2f} m, centre line "
+        f"{env.arena.length:.2f} m; robots travel clockwise (seed {seed})",
+        fontsize=9,
+    )
+    for i, agent in enumerate(env.possible_agents):
+        ax = fig.add_subplot(grid[i, 1])
+        ax.imshow(obs[agent][0], cmap="gray", vmin=0, vmax=255, interpolation="nearest")
+        ax.set_title(
+            f"{agent}: camera {cfg.camera.width}×{cfg.camera.height}, {cfg.camera.hfov_deg:g}° FOV",
+            fontsize=8,
+        )
+        ax.set_xticks([])
+        ax.set_yticks([])
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out

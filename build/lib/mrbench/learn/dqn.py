@@ -1,0 +1,157 @@
+"""One robot's learner (§2.1, §4.1): ε-greedy acting, replay with profit sharing, DQN updates."""
+
+from __future__ import annotations
+
+import copy
+from enum import StrEnum
+from typing import Any
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+
+from mrbench.learn.network import QNetwork
+from mrbench.learn.optim import RMSpropGraves
+from mrbench.learn.replay import ReplayMemory
+
+
+class Mode(StrEnum):
+    LEARNING = "learning"  # ε-greedy, stores experience and updates
+    FROZEN = "frozen"  # greedy with fixed parameters (curriculum stage 2)
+    GREEDY = "greedy"  # greedy, for test runs
+
+
+class DQNAgent:
+    """Q-network, target network, RMSpropGraves and a replay memory for one robot.
+
+    Its counters (learning steps, updates) and its generator are its own, so a robot's ε
+    runs from the step it starts learning and carries over between curriculum stages.
+    """
+
+    def __init__(
+        self,
+        cfg: Any,
+        profit_sharing: Any,
+        obs_shape: tuple[int, int, int],
+        n_actions: int,
+        rng: np.random.Generator,
+        device: str = "cpu",
+    ) -> None:
+        self.cfg, self.n_actions, self.rng = cfg, n_actions, rng
+        self.device = torch.device(device)
+        # agent.precision=bf16: the update's forward and backward of the online network in
+        # bf16; acting and TD targets stay fp32 (bf16 there was measured to learn worse)
+        self.bf16 = str(cfg.precision) == "bf16"
+        self.q = QNetwork(obs_shape, n_actions, cfg.network).to(self.device)
+        self.target = copy.deepcopy(self.q).requires_grad_(False)
+        self.optimizer = RMSpropGraves(self.q.parameters(), **cfg.optimizer)
+        self.replay = ReplayMemory(int(cfg.replay_capacity), obs_shape[1:])
+        self.ps_k, self.ps_beta = int(profit_sharing.k), float(profit_sharing.beta)
+        self.learn_steps = 0  # steps this robot has spent learning, warm-up included
+        self.updates = 0
+
+    @classmethod
+    def from_config(cls, cfg: Any, rng: np.random.Generator) -> DQNAgent:
+        """A robot's learner for a whole composed config: the observation shape, the
+        number of actions and the device come from it."""
+        obs_shape = (2, int(cfg.camera.height), int(cfg.camera.width))
+        n_actions = len(cfg.robots.actions)
+        return cls(cfg.agent, cfg.reward.profit_sharing, obs_shape, n_actions, rng, str(cfg.device))
+
+    # --- acting --------------------------------------------------------------------------
+
+    @property
+    def epsilon(self) -> float:
+        """§4.1: linear from `start` to `end` over `steps` of this robot's learning."""
+        eps = self.cfg.epsilon
+        frac = min(1.0, self.learn_steps / eps.steps)
+        return float(eps.start + (eps.end - eps.start) * frac)
+
+    @property
+    def warming_up(self) -> bool:
+        return self.learn_steps < self.cfg.warmup
+
+    def act(self, obs: np.ndarray, mode: Mode) -> int:
+        """One action for one observation (2, H, W) uint8."""
+        if mode is Mode.LEARNING and (self.warming_up or self.rng.random() < self.epsilon):
+            return int(self.rng.integers(self.n_actions))
+        return int(self.greedy(obs[None])[0])
+
+    @torch.no_grad()
+    def greedy(self, obs: np.ndarray) -> np.ndarray:
+        """Greedy actions for a batch (N, 2, H, W) uint8 → (N,) int64."""
+        q = self.q(torch.from_numpy(obs).to(self.device))
+        return q.argmax(dim=1).cpu().numpy()
+
+    # --- learning ------------------------------------------------------------------------
+
+    def observe(
+        self, frame: np.ndarray, action: int, reward: float, done: bool, start: bool
+    ) -> float | None:
+        """Store one learning step's transition, then update once past the warm-up.
+
+        Returns the update's loss, or None during the warm-up.
+        """
+        self.remember(frame, action, reward, done, start)
+        return self.update() if self.update_due else None
+
+    def remember(
+        self, frame: np.ndarray, action: int, reward: float, done: bool, start: bool
+    ) -> None:
+        """Store one learning step's transition (the first half of `observe`).
+
+        `frame` (H, W) uint8 is the current image of the state the action was taken in;
+        `done` marks a collision (terminal, eq. 4 shares its reward backwards).
+        """
+        self.replay.add(frame, action, reward, done, start)
+        if done:
+            self.replay.share_profit(reward, self.ps_k, self.ps_beta)
+        self.learn_steps += 1
+
+    @property
+    def update_due(self) -> bool:
+        """Past the warm-up, every learning step updates once."""
+        return self.learn_steps > self.cfg.warmup
+
+    def update(self) -> float:
+        """One minibatch step on the Huber loss of eq. 2–3; refresh the target every C."""
+        batch = self.replay.sample(int(self.cfg.batch_size), self.rng)
+        obs, actions, rewards, next_obs, dones = (t.to(self.device) for t in batch)
+        q = self.q(obs, bf16=self.bf16).gather(1, actions[:, None]).squeeze(1)  # (B,) float32
+        with torch.no_grad():
+            best = self.target(next_obs).max(dim=1).values
+            y = rewards + self.cfg.gamma * (1.0 - dones) * best
+        loss = F.smooth_l1_loss(q, y)  # eq. 3: ½δ² for |δ| < 1, |δ| − ½ otherwise
+        self.optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        self.optimizer.step()
+        self.count_update()
+        return float(loss.detach())
+
+    def count_update(self) -> None:
+        """One more update; refresh the target network every C (eq. 2)."""
+        self.updates += 1
+        if self.updates % self.cfg.target_update == 0:
+            self.target.load_state_dict(self.q.state_dict())
+
+    # --- checkpoints ---------------------------------------------------------------------
+
+    def state_dict(self) -> dict[str, Any]:
+        return {
+            "q": self.q.state_dict(),
+            "target": self.target.state_dict(),
+            "optimizer": self.optimizer.state_dict(),
+            "replay": self.replay.state_dict(),
+            "rng": self.rng.bit_generator.state,
+            "learn_steps": self.learn_steps,
+            "updates": self.updates,
+        }
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        self.q.load_state_dict(state["q"])
+        self.target.load_state_dict(state["target"])
+        self.optimizer.load_state_dict(state["optimizer"])
+        self.replay.load_state_dict(state["replay"])
+        self.rng.bit_generator.state = state["rng"]
+        self.learn_steps = int(state["learn_steps"])
+        self.updates = int(state["updates"])

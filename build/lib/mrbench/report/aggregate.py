@@ -1,0 +1,142 @@
+"""Read a run store: trials grouped by experiment and condition, with what was left out and why.
+
+Only complete trials are pooled, and only those whose configs agree apart from the seed;
+everything else is listed as excluded with its reason, so a partial sweep still reports.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+import yaml
+
+from mrbench.runs import config_diff
+
+
+class ReportError(ValueError):
+    """The folders given hold nothing a report can be made of."""
+
+
+@dataclass
+class TrialData:
+    path: Path
+    experiment: str
+    condition: str
+    seed: int
+    meta: dict[str, Any]
+    config: dict[str, Any]
+    train: pd.DataFrame
+    evals: pd.DataFrame
+
+    @property
+    def name(self) -> str:
+        return f"{self.experiment}/{self.condition}/seed={self.seed}"
+
+
+@dataclass
+class Condition:
+    """The pooled trials of one condition of one experiment."""
+
+    name: str
+    trials: list[TrialData]
+
+    @property
+    def curriculum(self) -> str:
+        return str(self.trials[0].config["curriculum"]["name"])
+
+    @property
+    def seeds(self) -> list[int]:
+        return sorted(t.seed for t in self.trials)
+
+
+@dataclass
+class Experiment:
+    name: str
+    conditions: dict[str, Condition] = field(default_factory=dict)
+    excluded: list[tuple[str, str]] = field(default_factory=list)  # (trial, why)
+
+    @property
+    def trials(self) -> list[TrialData]:
+        return [t for c in self.conditions.values() for t in c.trials]
+
+
+def _read_trial(meta_path: Path) -> TrialData | str:
+    """A trial folder's data, or why it cannot be used."""
+    folder = meta_path.parent
+    if not folder.name.startswith("seed="):
+        return "not a trial folder (expected …/<experiment>/<condition>/seed=<k>/)"
+    try:
+        meta = json.loads(meta_path.read_text())
+        config = yaml.safe_load((folder / "config.yaml").read_text())
+        train = pd.read_csv(folder / "train.csv")
+        evals = pd.read_csv(folder / "eval.csv")
+    except (OSError, ValueError, yaml.YAMLError, pd.errors.EmptyDataError) as err:
+        return f"unreadable: {type(err).__name__}: {str(err).splitlines()[0]}"
+    return TrialData(
+        folder,
+        folder.parent.parent.name,
+        folder.parent.name,
+        int(folder.name.split("=", 1)[1]),
+        meta,
+        config,
+        train,
+        evals,
+    )
+
+
+def _without_seed(config: dict[str, Any]) -> str:
+    return json.dumps({k: v for k, v in config.items() if k != "seed"}, sort_keys=True)
+
+
+def load(paths: list[Path]) -> dict[str, Experiment]:
+    """Every trial under `paths`, grouped; a `ReportError` if there is none."""
+    metas: list[Path] = []
+    for path in paths:
+        if not path.is_dir():
+            raise ReportError(f"RUNS_DIR {path}: no such folder")
+        metas += sorted(path.rglob("meta.json"))
+    if not metas:
+        where = ", ".join(str(p) for p in paths)
+        raise ReportError(
+            f"RUNS_DIR {where}: no trial folders (meta.json) found; run `mrbench run` first"
+        )
+    experiments: dict[str, Experiment] = {}
+    for meta_path in sorted(set(metas)):
+        data = _read_trial(meta_path)
+        folder = meta_path.parent
+        exp = experiments.setdefault(
+            folder.parent.parent.name, Experiment(folder.parent.parent.name)
+        )
+        if isinstance(data, str):
+            exp.excluded.append((str(folder), data))
+            continue
+        status = data.meta.get("status")
+        if status != "complete":
+            done, total = data.meta.get("steps_done", 0), data.meta.get("steps_total", "?")
+            why = (
+                f"{status} at step {done:,} of {total:,}" if isinstance(total, int) else str(status)
+            )
+            if data.meta.get("error"):
+                why += f": {data.meta['error']}"
+            exp.excluded.append((data.name, why))
+            continue
+        cond = exp.conditions.setdefault(data.condition, Condition(data.condition, []))
+        if cond.trials and _without_seed(cond.trials[0].config) != _without_seed(data.config):
+            keys = config_diff(cond.trials[0].config, data.config)
+            keys = [k for k in keys if k != "seed"]
+            exp.excluded.append(
+                (
+                    data.name,
+                    f"config differs from {cond.trials[0].name} in {', '.join(keys)}: not pooled",
+                )
+            )
+            continue
+        cond.trials.append(data)
+    if not any(exp.conditions for exp in experiments.values()):
+        lines = "; ".join(f"{t}: {why}" for e in experiments.values() for t, why in e.excluded)
+        raise ReportError(f"no complete trial to report on ({lines})")
+    return experiments

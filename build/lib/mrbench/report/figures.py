@@ -1,0 +1,294 @@
+"""The paper's figures from pooled trials: Fig. 6, Fig. 9, overtakes, Fig. 7/8 trajectories.
+
+Each curve is the mean over seeds with a 95 % bootstrap band; the CSV beside a figure
+holds exactly the numbers drawn.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from matplotlib.patches import Circle
+from omegaconf import OmegaConf
+
+from mrbench.draw import ROBOT_COLOURS, draw_corridor
+from mrbench.report.aggregate import Condition, Experiment, TrialData
+from mrbench.report.stats import mean_band
+from mrbench.sim.arena import Arena
+
+plt.rcParams["svg.hashsalt"] = "mrbench"  # the same runs give the same files
+LABELS = {"none": "without curriculum", "slow_first": "with curriculum"}
+COLOURS = {"none": "tab:blue", "slow_first": "tab:red"}
+
+
+def label(condition: Condition) -> str:
+    return LABELS.get(condition.curriculum, condition.name)
+
+
+def _save(fig: plt.Figure, out: Path, stem: str, svg: bool = True) -> list[Path]:
+    out.mkdir(parents=True, exist_ok=True)
+    paths = [out / f"{stem}.png"]
+    fig.savefig(paths[0], dpi=110, metadata={"Software": None})
+    if svg:
+        paths.append(out / f"{stem}.svg")
+        fig.savefig(paths[1], metadata={"Date": None})
+    plt.close(fig)
+    return paths
+
+
+def _full(present: pd.Series, trial: TrialData) -> pd.Series:
+    """Whether each row's `present` robots are all the robots of the trial."""
+    everyone = set(trial.config["robots"]["agents"])
+    return present.map(lambda p: set(str(p).split(",")) == everyone)
+
+
+def _by_seed(trials: list[TrialData], table: str, column: str, key: str) -> pd.DataFrame:
+    """One column per seed, indexed by `key`, three-robot rows only; steps all seeds share."""
+    frames = []
+    for t in trials:
+        df = getattr(t, table)
+        df = df[_full(df["present"], t)]
+        frames.append(df.groupby(key)[column].mean().rename(t.seed))
+    return pd.concat(frames, axis=1, join="inner").sort_index()
+
+
+def _band_frame(wide: pd.DataFrame, prefix: str) -> pd.DataFrame:
+    mean, low, high = mean_band(wide.to_numpy().T)
+    return pd.DataFrame(
+        {f"{prefix}_mean": mean, f"{prefix}_low": low, f"{prefix}_high": high}, index=wide.index
+    )
+
+
+def fig6(exp: Experiment, cond: Condition, out: Path) -> pd.DataFrame:
+    """Fig. 6: wall and robot collisions per training window, mean over seeds."""
+    window = int(cond.trials[0].config["train"]["window"])
+    wall = _by_seed(cond.trials, "train", "wall", "multi_step")
+    robot = _by_seed(cond.trials, "train", "robot", "multi_step")
+    table = pd.concat([_band_frame(wall, "wall"), _band_frame(robot, "robot")], axis=1)
+    table.index.name = "training_step"
+    table.insert(0, "seeds", wall.shape[1])
+    fig, ax = plt.subplots(figsize=(7, 4), constrained_layout=True)
+    for kind, colour in (("wall", "tab:gray"), ("robot", "tab:purple")):
+        ax.plot(table.index, table[f"{kind}_mean"], color=colour, label=f"collisions with {kind}s")
+        ax.fill_between(
+            table.index, table[f"{kind}_low"], table[f"{kind}_high"], color=colour, alpha=0.25
+        )
+    ax.set(
+        xlabel="training steps (three robots)",
+        ylabel=f"collisions per {window} steps",
+        title=f"{exp.name}: Fig. 6, {label(cond)}, mean of {wall.shape[1]} seeds (95 % band)",
+    )
+    ax.legend()
+    ax.grid(alpha=0.3)
+    _save(fig, out, "fig6_collisions")
+    table.to_csv(out / "fig6_collisions.csv")
+    return table
+
+
+def eval_means(trial: TrialData) -> pd.DataFrame:
+    """Mean test-run steps per evaluation of one trial, with both step axes."""
+    g = trial.evals.groupby("eval")
+    df = g.agg(
+        env_step=("env_step", "first"),
+        multi_step=("multi_step", "first"),
+        present=("present", "first"),
+        steps=("steps", "mean"),
+        overtakes=("overtakes", "mean"),
+    )
+    df["solo"] = ~_full(df["present"], trial)
+    return df
+
+
+def _eval_band(cond: Condition, column: str, solo: bool) -> pd.DataFrame:
+    frames, axes = [], None
+    for t in cond.trials:
+        df = eval_means(t)
+        df = df[df["solo"] == solo]
+        frames.append(df[column].rename(t.seed))
+        axes = df[["env_step", "multi_step"]] if axes is None else axes
+    wide = pd.concat(frames, axis=1, join="inner")
+    if wide.empty:
+        return pd.DataFrame()
+    band = _band_frame(wide, column)
+    band.insert(0, "seeds", wide.shape[1])
+    return pd.concat([axes.loc[band.index], band], axis=1)
+
+
+def fig9(exp: Experiment, out: Path) -> pd.DataFrame:
+    """Fig. 9: learning with and without curriculum, against three-robot and all steps."""
+    tables = []
+    for cond in exp.conditions.values():
+        for solo in (False, True):
+            band = _eval_band(cond, "steps", solo)
+            if band.empty:
+                continue
+            band.insert(0, "robots", "slow alone (stage 1)" if solo else "all robots")
+            band.insert(0, "condition", label(cond))
+            tables.append(band.reset_index())
+    table = pd.concat(tables, ignore_index=True)
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.2), sharey=True, constrained_layout=True)
+    for ax, axis, xlabel in (
+        (axes[0], "multi_step", "training steps with all robots"),
+        (axes[1], "env_step", "all environment steps (curriculum stage 1 included)"),
+    ):
+        for cond in exp.conditions.values():
+            rows = table[table["condition"] == label(cond)]
+            colour = COLOURS.get(cond.curriculum)
+            for robots, style in (("all robots", "-"), ("slow alone (stage 1)", ":o")):
+                part = rows[rows["robots"] == robots]
+                if part.empty or (robots != "all robots" and axis == "multi_step"):
+                    continue
+                name = label(cond) + ("" if robots == "all robots" else ": slow robot alone")
+                ax.plot(part[axis], part["steps_mean"], style, color=colour, label=name)
+                ax.fill_between(
+                    part[axis], part["steps_low"], part["steps_high"], color=colour, alpha=0.2
+                )
+        ax.set(xlabel=xlabel)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    max_steps = int(exp.trials[0].config["test"]["max_steps"])
+    axes[0].set(ylabel=f"mean test-run steps (≤ {max_steps})", ylim=(0, max_steps * 1.05))
+    seeds = ", ".join(f"{len(c.trials)} seeds {label(c)}" for c in exp.conditions.values())
+    fig.suptitle(f"{exp.name}: Fig. 9, learning performance ({seeds}; 95 % bands)")
+    _save(fig, out, "fig9_curriculum")
+    table.to_csv(out / "fig9_curriculum.csv", index=False)
+    return table
+
+
+def overtakes(exp: Experiment, out: Path) -> pd.DataFrame:
+    """Overtakes per test run at each evaluation (all robots present), by condition."""
+    tables = []
+    fig, ax = plt.subplots(figsize=(7, 4), constrained_layout=True)
+    for cond in exp.conditions.values():
+        band = _eval_band(cond, "overtakes", solo=False)
+        if band.empty:
+            continue
+        colour = COLOURS.get(cond.curriculum)
+        ax.plot(band["multi_step"], band["overtakes_mean"], color=colour, label=label(cond))
+        ax.fill_between(
+            band["multi_step"],
+            band["overtakes_low"],
+            band["overtakes_high"],
+            color=colour,
+            alpha=0.2,
+        )
+        band.insert(0, "condition", label(cond))
+        tables.append(band.reset_index())
+    ax.set(
+        xlabel="training steps with all robots",
+        ylabel="overtakes of the slow robot per test run",
+        title=f"{exp.name}: overtakes (mean over seeds, 95 % band)",
+    )
+    ax.legend()
+    ax.grid(alpha=0.3)
+    _save(fig, out, "overtakes", svg=False)
+    table = pd.concat(tables, ignore_index=True) if tables else pd.DataFrame()
+    table.to_csv(out / "overtakes.csv", index=False)
+    return table
+
+
+# --- Fig. 7 / Fig. 8: test runs drawn from above ---------------------------------------
+
+
+def _traces(exp: Experiment) -> list[tuple[TrialData, int, dict[str, Any]]]:
+    found = []
+    for t in exp.trials:
+        for path in sorted((t.path / "trajectories").glob("eval-*.npz")):
+            with np.load(path) as data:
+                found.append((t, int(path.stem.split("-")[1]), {k: data[k] for k in data.files}))
+    return found
+
+
+def pick_runs(exp: Experiment) -> tuple[tuple | None, tuple | None]:
+    """(a late run with the most overtakes, else the longest late run; a late run that
+    ended in a robot collision)."""
+    best_overtake, robot_hit, longest = None, None, None
+    for t, k, data in sorted(_traces(exp), key=lambda x: (-x[1], x[0].name)):
+        if len(data["agents"]) < len(t.config["robots"]["agents"]):
+            continue  # the slow robot alone: nothing to overtake
+        rows = t.evals[t.evals["eval"] == k].set_index("run")
+        for j in range(len(data["steps"])):
+            score = int(rows.loc[j, "overtakes"])
+            if score > 0 and (
+                best_overtake is None or (k, score) > (best_overtake[1], best_overtake[3])
+            ):
+                best_overtake = (t, k, j, score, data)
+            if robot_hit is None and rows.loc[j, "end"] == "robot":
+                robot_hit = (t, k, j, 0, data)
+            steps = int(data["steps"][j])
+            if longest is None or (k, steps) > (longest[1], int(longest[4]["steps"][longest[2]])):
+                longest = (t, k, j, 0, data)
+    return best_overtake or longest, robot_hit
+
+
+def _draw_run(
+    ax: plt.Axes, trial: TrialData, data: dict, j: int, every: int, last: int | None
+) -> None:
+    arena = Arena.from_config(OmegaConf.create(trial.config["arena"]))
+    draw_corridor(ax, arena)
+    steps = int(data["steps"][j])
+    first = 0 if last is None else max(0, steps - last)
+    radius = float(trial.config["robots"]["diameter"]) / 2
+    for i, agent in enumerate(data["agents"]):
+        colour = ROBOT_COLOURS[i % len(ROBOT_COLOURS)]
+        poses = data["poses"][j, first : steps + 1, i]
+        ax.plot(poses[:, 0], poses[:, 1], color=colour, lw=0.8, alpha=0.6)
+        shown = [*range(0, len(poses), every), len(poses) - 1]
+        for n, idx in enumerate(shown):
+            x, y, yaw = poses[idx]
+            alpha = 0.25 + 0.75 * n / max(len(shown) - 1, 1)
+            ax.add_patch(Circle((x, y), radius, color=colour, alpha=alpha * 0.6, lw=0))
+            ax.plot(
+                [x, x + radius * math.cos(yaw)],
+                [y, y + radius * math.sin(yaw)],
+                color="k",
+                lw=0.6,
+                alpha=alpha,
+            )
+        ax.plot([], [], color=colour, lw=6, label=str(agent))
+    (ox, oy), t = arena.outer, arena.wall_thickness
+    ax.set(
+        xlim=(-ox - t, ox + t),
+        ylim=(-oy - t, oy + t),
+        aspect="equal",
+        xlabel="x (m)",
+        ylabel="y (m)",
+    )
+    ax.legend(loc="upper right", fontsize=7)
+
+
+def trajectories(exp: Experiment, out: Path) -> dict[str, str]:
+    """Fig. 7 (an overtake, every 20 steps) and Fig. 8 (a robot–robot collision, every 10)."""
+    overtake, hit = pick_runs(exp)
+    fig, axes = plt.subplots(1, 2, figsize=(13, 4.6), constrained_layout=True)
+    chosen = {}
+    first = (
+        "Fig. 7-style: an overtake"
+        if overtake and overtake[3]
+        else "the longest late test run (no overtake)"
+    )
+    for ax, pick, every, last, what in (
+        (axes[0], overtake, 20, None, first),
+        (axes[1], hit, 10, 60, "Fig. 8-style: a robot–robot collision"),
+    ):
+        if pick is None:
+            ax.text(0.5, 0.5, f"{what}:\nnone in the recorded test runs", ha="center", va="center")
+            ax.set_axis_off()
+            continue
+        trial, k, j, _, data = pick
+        _draw_run(ax, trial, data, j, every, last)
+        tail = "" if last is None else f", last {last} steps"
+        ax.set_title(
+            f"{what}\n{trial.name}, evaluation {k}, run {j}; every {every} steps{tail}", fontsize=9
+        )
+        chosen[what] = f"{trial.name}, evaluation {k}, test run {j}"
+    _save(fig, out, "trajectory", svg=False)
+    return chosen

@@ -1,0 +1,177 @@
+"""The curriculum examined stage by stage: what each stage's test runs and training windows
+show, per robot, so a verdict on (c) rests on measurements, not guesses.
+
+Tables (one row per condition × stage, or × stage × robot), pooled over seeds as the mean
+of per-seed values with a 95 % bootstrap interval over seeds:
+- test runs: mean test-run steps, and who ended them (`ended_by`) and how (`end`);
+- training: collisions per window, per robot, and the robot's ε (frozen robots act greedily);
+- the slow robot's greedy skill: its solo test runs at the end of stage 1, how often it
+  ends the three-robot test runs while frozen, and after it learns again.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pandas as pd
+
+from mrbench.report.aggregate import Condition, Experiment
+from mrbench.report.stats import mean_band
+
+
+def _band(values: list[float]) -> str:
+    """`mean [low, high]` over seeds."""
+    x = np.array([v for v in values if not np.isnan(v)], dtype=float)
+    if x.size == 0:
+        return "–"
+    mean, low, high = (float(v[0]) for v in mean_band(x[:, None]))
+    return f"{mean:.1f} [{low:.1f}, {high:.1f}]"
+
+
+def _column(df: pd.DataFrame, name: str, fill: object = np.nan) -> pd.Series:
+    """A column of a trial's table, or `fill` where the table has none (older runs)."""
+    return df[name] if name in df else pd.Series(fill, index=df.index)
+
+
+def _learning(cond: Condition, stage: str, robot: str) -> bool:
+    """Whether the robot learns in the stage (else it acts greedily, frozen)."""
+    for s in cond.trials[0].config["curriculum"]["stages"]:
+        if s["name"] == stage:
+            return s["learning"] is None or robot in s["learning"]
+    return True
+
+
+def _stages(cond: Condition) -> list[str]:
+    """The condition's stage names in the order its trials went through them."""
+    return list(dict.fromkeys(cond.trials[0].train["stage"]))
+
+
+def test_run_table(exp: Experiment) -> pd.DataFrame:
+    """Per condition and stage: the mean test-run steps and the share of test runs that
+    each robot ended (by hitting a wall or a robot) or that lasted to the end."""
+    rows = []
+    for cond in exp.conditions.values():
+        agents = list(cond.trials[0].config["robots"]["agents"])
+        for stage in _stages(cond):
+            per_seed: dict[str, list[float]] = {"steps": [], "evals": []}
+            for t in cond.trials:
+                ev = t.evals[t.evals["stage"] == stage]
+                if ev.empty:
+                    continue
+                per_seed["steps"].append(ev["steps"].mean())
+                per_seed["evals"].append(ev["eval"].nunique())
+                ended = _column(ev, "ended_by", "").fillna("").astype(str)
+                for a in agents:
+                    for kind in ("wall", "robot"):
+                        share = ((ended == a) & (ev["end"] == kind)).mean()
+                        per_seed.setdefault(f"{a} ({kind}) %", []).append(100 * share)
+                per_seed.setdefault("lasted %", []).append(100 * (ended == "").mean())
+            if not per_seed["steps"]:
+                continue
+            row = {"condition": cond.name, "stage": stage, "n": len(per_seed["steps"])}
+            row["evaluations"] = f"{np.mean(per_seed.pop('evals')):.0f}"
+            row |= {k: _band(v) for k, v in per_seed.items()}
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def training(exp: Experiment) -> pd.DataFrame:
+    """Per condition, stage and robot: collisions with walls and robots per training
+    window, and the robot's mean ε over the stage (frozen robots act greedily: ε 0)."""
+    rows = []
+    for cond in exp.conditions.values():
+        agents = list(cond.trials[0].config["robots"]["agents"])
+        for stage in _stages(cond):
+            for a in agents:
+                wall, robot, eps = [], [], []
+                for t in cond.trials:
+                    tr = t.train[t.train["stage"] == stage]
+                    present = tr["present"].astype(str).str.split(",").map(lambda p, a=a: a in p)
+                    tr = tr[present]
+                    if tr.empty:
+                        continue
+                    wall.append(_column(tr, f"wall_{a}").mean())
+                    robot.append(_column(tr, f"robot_{a}").mean())
+                    eps.append(_column(tr, f"epsilon_{a}").mean())
+                if wall:
+                    rows.append(
+                        {
+                            "condition": cond.name,
+                            "stage": stage,
+                            "robot": a,
+                            "n": len(wall),
+                            "windows": len(tr),
+                            "wall / window": _band(wall),
+                            "robot / window": _band(robot),
+                            "mean ε": f"{np.mean(eps):.3f}"
+                            if _learning(cond, stage, a)
+                            else "0 (frozen)",
+                        }
+                    )
+    return pd.DataFrame(rows)
+
+
+def slow_skill(exp: Experiment, slow: str) -> pd.DataFrame:
+    """The slow robot's greedy skill over the curriculum, per evaluation group: test-run
+    steps, the share of test runs it ended, and its distance per test-run step (m)."""
+    rows = []
+    for cond in exp.conditions.values():
+        if slow not in cond.trials[0].config["robots"]["agents"]:
+            continue
+        for stage in _stages(cond):
+            for part in ("first", "last"):
+                steps, ended, speed = [], [], []
+                for t in cond.trials:
+                    ev = t.evals[t.evals["stage"] == stage]
+                    if ev.empty:
+                        continue
+                    k = ev["eval"].min() if part == "first" else ev["eval"].max()
+                    ev = ev[ev["eval"] == k]
+                    steps.append(ev["steps"].mean())
+                    by = _column(ev, "ended_by", "").fillna("").astype(str)
+                    ended.append(100 * (by == slow).mean())
+                    distance = _column(ev, f"distance_{slow}")
+                    speed.append((distance / ev["steps"].clip(lower=1)).mean())
+                if steps:
+                    rows.append(
+                        {
+                            "condition": cond.name,
+                            "stage": stage,
+                            "evaluation": f"{part} of stage",
+                            "n": len(steps),
+                            "test-run steps": _band(steps),
+                            f"ended by {slow} %": _band(ended),
+                            f"{slow} mm / step": _band([1000 * s for s in speed]),
+                        }
+                    )
+    return pd.DataFrame(rows)
+
+
+def by_axis(exp: Experiment, edges: list[int]) -> pd.DataFrame:
+    """Mean test-run steps of the three-robot evaluations in bins of each step axis: what
+    Fig. 9 credits the curriculum with when its solo stage counts (env_step) or not."""
+    rows = []
+    for cond in exp.conditions.values():
+        everyone = set(cond.trials[0].config["robots"]["agents"])
+        for axis in ("multi_step", "env_step"):
+            row = {"condition": cond.name, "axis": axis, "n": len(cond.trials)}
+            for lo, hi in itertools.pairwise(edges):
+                per_seed = []
+                for t in cond.trials:
+                    ev = t.evals[t.evals["present"].astype(str).str.split(",").map(set) == everyone]
+                    ev = ev[(ev[axis] > lo) & (ev[axis] <= hi)]
+                    per_seed.append(ev["steps"].mean() if len(ev) else np.nan)
+                row[f"({lo:,}, {hi:,}]"] = _band(per_seed)
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def markdown(table: pd.DataFrame) -> list[str]:
+    """A pandas table as markdown lines (no tabulate needed)."""
+    if table.empty:
+        return ["(no data)"]
+    cols = list(table.columns)
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    lines += ["| " + " | ".join(str(v) for v in row) + " |" for row in table.to_numpy()]
+    return lines

@@ -1,0 +1,92 @@
+"""Statistics over seeds, from scipy.stats (rliable 1.2 does not import beside pandas 3).
+
+Bands are 95 % percentile-bootstrap intervals of the mean over seeds; the IQM is
+`trim_mean(x, 0.25)` with its bootstrap interval; P(improvement) is the Mann–Whitney
+U statistic over n·m (rliable's definition, with ties counted half).
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+from typing import Final
+
+import numpy as np
+from scipy import stats
+
+RESAMPLES: Final[int] = 2000
+LEVEL: Final[float] = 0.95
+SEED: Final[int] = 0  # the report is a pure function of the runs
+
+
+def _bootstrap(data: np.ndarray, statistic, axis: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    if data.shape[axis] < 2:
+        nan = np.full(np.delete(data.shape, axis), np.nan)
+        return nan, nan
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # degenerate (all-equal) samples give a zero-width band
+        result = stats.bootstrap(
+            (data,),
+            statistic,
+            axis=axis,
+            vectorized=True,
+            n_resamples=RESAMPLES,
+            confidence_level=LEVEL,
+            method="percentile",
+            random_state=np.random.default_rng(SEED),
+        )
+    return result.confidence_interval.low, result.confidence_interval.high
+
+
+def mean_band(values: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Mean over seeds (axis 0) and its 95 % bootstrap band. (S, T) → 3 × (T,)."""
+    values = np.asarray(values, dtype=np.float64)
+    low, high = _bootstrap(values, np.mean)
+    return values.mean(axis=0), np.asarray(low), np.asarray(high)
+
+
+def _iqm(x: np.ndarray, axis: int = -1) -> np.ndarray:
+    return stats.trim_mean(x, 0.25, axis=axis)
+
+
+@dataclass(frozen=True)
+class Estimate:
+    value: float
+    low: float
+    high: float
+    n: int
+
+    def __str__(self) -> str:
+        if np.isnan(self.low):
+            return f"{self.value:.1f} (n = {self.n}, no interval)"
+        return f"{self.value:.1f} [{self.low:.1f}, {self.high:.1f}] (n = {self.n})"
+
+
+def iqm(values: np.ndarray) -> Estimate:
+    """Interquartile mean over seeds with its 95 % bootstrap interval."""
+    values = np.asarray(values, dtype=np.float64)
+    low, high = _bootstrap(values, _iqm)
+    return Estimate(float(_iqm(values)), float(low), float(high), len(values))
+
+
+@dataclass(frozen=True)
+class Comparison:
+    probability: float  # P(X > Y), ties half
+    p_value: float  # two-sided Mann–Whitney
+    n_x: int
+    n_y: int
+
+
+def prob_improvement(x: np.ndarray, y: np.ndarray) -> Comparison:
+    """P(a trial of x scores higher than a trial of y), and the two-sided test's p."""
+    x, y = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
+    if len(x) == 0 or len(y) == 0:
+        return Comparison(np.nan, np.nan, len(x), len(y))
+    test = stats.mannwhitneyu(x, y, alternative="two-sided")
+    return Comparison(float(test.statistic) / (len(x) * len(y)), float(test.pvalue), len(x), len(y))
+
+
+def first_reaching(steps: np.ndarray, values: np.ndarray, threshold: float) -> float:
+    """The first step at which `values` reaches `threshold`; NaN if never."""
+    hit = np.flatnonzero(np.asarray(values) >= threshold)
+    return float(np.asarray(steps)[hit[0]]) if len(hit) else float("nan")

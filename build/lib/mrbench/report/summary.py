@@ -1,0 +1,305 @@
+"""summary.md: what was pooled, the assumptions, the statistics, a verdict per finding."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any, Final
+
+import numpy as np
+import pandas as pd
+
+from mrbench.report import figures, stages
+from mrbench.report.aggregate import Condition, Experiment
+from mrbench.report.stats import first_reaching, iqm, prob_improvement
+
+TARGET_STEPS: Final[int] = 400  # "steps to reach a mean test-run length of 400"
+FINAL_EVALS: Final[int] = 3  # the final score of a trial: its last 3 evaluations' mean
+
+# SPEC §2: our defaults where the paper is silent, as config keys.
+ASSUMPTIONS: Final = [
+    (
+        "arena",
+        [
+            "arena.kind",
+            "arena.outer_length",
+            "arena.outer_width",
+            "arena.island_length",
+            "arena.island_width",
+            "arena.wall_height",
+        ],
+    ),
+    ("start points (Fig. 5)", ["arena.origin"]),
+    ("test-run start jitter", ["test.jitter_xy", "test.jitter_yaw_deg"]),
+    ("camera mount", ["camera.mount_height", "camera.mount_gap", "camera.pitch_deg"]),
+    ("robots and speed factors", ["robots.agents"]),
+    ("actuation noise", ["robots.noise.translation", "robots.noise.rotation_deg"]),
+    ("far away / sensor range", ["reward.far_distance", "robots.sensors.range"]),
+    ("restart action", ["robots.restart.backup", "robots.restart.rotate_deg"]),
+    ("γ", ["agent.gamma"]),
+    (
+        "RMSpropGraves",
+        [
+            "agent.optimizer.lr",
+            "agent.optimizer.alpha",
+            "agent.optimizer.momentum",
+            "agent.optimizer.eps",
+        ],
+    ),
+    ("target refresh C", ["agent.target_update"]),
+    ("hidden layer", ["agent.network.hidden"]),
+    ("ε schedule (per robot)", ["agent.epsilon.start", "agent.epsilon.end", "agent.epsilon.steps"]),
+    ("training length", ["train.steps"]),
+    ("curriculum stages", ["curriculum.stages", "curriculum.scale"]),
+]
+
+
+def _get(config: dict[str, Any], dotted: str) -> Any:
+    node: Any = config
+    for part in dotted.split("."):
+        node = node.get(part) if isinstance(node, dict) else None
+    return node
+
+
+def _values(exp: Experiment, key: str) -> str:
+    seen: dict[str, None] = {}
+    for t in exp.trials:
+        seen[json.dumps(_get(t.config, key), sort_keys=True)] = None
+    return " / ".join(seen)
+
+
+def final_scores(cond: Condition) -> np.ndarray:
+    """Per trial: the mean test-run steps of its last evaluations with all robots."""
+    scores = []
+    for t in cond.trials:
+        df = figures.eval_means(t)
+        scores.append(df[~df["solo"]]["steps"].iloc[-FINAL_EVALS:].mean())
+    return np.array(scores)
+
+
+def learning_area(cond: Condition) -> np.ndarray:
+    """Per trial: mean test-run steps over every evaluation with all robots (higher = faster)."""
+    return np.array([figures.eval_means(t).query("~solo")["steps"].mean() for t in cond.trials])
+
+
+def steps_to_target(cond: Condition) -> dict[str, float]:
+    """Steps until the mean curve (over seeds) first reaches TARGET_STEPS, both ways."""
+    df = pd.concat([figures.eval_means(t).assign(seed=t.seed) for t in cond.trials])
+    df = (
+        df[~df["solo"]]
+        .groupby("eval")
+        .agg(
+            env_step=("env_step", "first"),
+            multi_step=("multi_step", "first"),
+            steps=("steps", "mean"),
+        )
+    )
+    return {
+        axis: first_reaching(df[axis], df["steps"], TARGET_STEPS)
+        for axis in ("multi_step", "env_step")
+    }
+
+
+def _fmt_steps(x: float) -> str:
+    return "never" if np.isnan(x) else f"{x:,.0f}"
+
+
+# --- verdicts --------------------------------------------------------------------------
+
+
+def _fall_step(steps: np.ndarray, mean: np.ndarray) -> float:
+    """The first window after the curve's peak where it has fallen to half the peak."""
+    peak = int(np.argmax(mean))
+    after = np.flatnonzero(mean[peak:] <= mean[peak] / 2)
+    return float(steps[peak + after[0]]) if len(after) and mean[peak] > 0 else float("nan")
+
+
+def verdict_walls_first(table: pd.DataFrame) -> tuple[str, str]:
+    steps = table.index.to_numpy()
+    wall = _fall_step(steps, table["wall_mean"].to_numpy())
+    robot = _fall_step(steps, table["robot_mean"].to_numpy())
+    numbers = (
+        f"wall collisions fall to half their peak at step {_fmt_steps(wall)}, "
+        f"robot collisions at step {_fmt_steps(robot)}"
+    )
+    if np.isnan(wall) or np.isnan(robot):
+        return "inconclusive", numbers + " (a curve never halves)"
+    return ("reproduced" if wall < robot else "not reproduced"), numbers
+
+
+def verdict_overtakes(table: pd.DataFrame) -> tuple[str, str]:
+    if table.empty:
+        return "inconclusive", "no evaluation with all robots"
+    late = []
+    for _, rows in table.groupby("condition"):
+        part = rows.iloc[-max(1, len(rows) // 3) :]
+        late.append(
+            f"{rows['condition'].iloc[0]}: {part['overtakes_mean'].mean():.2f} per test run "
+            f"(lower band {part['overtakes_low'].mean():.2f})"
+        )
+    lows = table.groupby("condition").apply(
+        lambda r: r.iloc[-max(1, len(r) // 3) :]["overtakes_low"].mean()
+    )
+    means = table.groupby("condition").apply(
+        lambda r: r.iloc[-max(1, len(r) // 3) :]["overtakes_mean"].mean()
+    )
+    numbers = "late evaluations (last third): " + "; ".join(late)
+    if (lows > 0).any():
+        return "reproduced", numbers
+    if (means == 0).all():
+        return "not reproduced", numbers
+    return "inconclusive", numbers
+
+
+def verdict_curriculum(with_c: Condition | None, without: Condition | None) -> tuple[str, str]:
+    if with_c is None or without is None:
+        return "inconclusive", "needs both conditions"
+    comp = prob_improvement(learning_area(with_c), learning_area(without))
+    numbers = (
+        f"P(curriculum learns faster) = {comp.probability:.2f} "
+        f"(Mann–Whitney p = {comp.p_value:.3f}, n = {comp.n_x} vs {comp.n_y}) "
+        "on the mean test-run steps over all three-robot evaluations"
+    )
+    if np.isnan(comp.p_value) or comp.p_value >= 0.05:
+        return "inconclusive", numbers
+    return ("reproduced" if comp.probability > 0.5 else "not reproduced"), numbers
+
+
+# --- the document ----------------------------------------------------------------------
+
+
+def write(
+    exp: Experiment,
+    out: Path,
+    fig6: pd.DataFrame | None,
+    overtakes: pd.DataFrame,
+    chosen: dict[str, str],
+) -> Path:
+    by_curriculum = {c.curriculum: c for c in exp.conditions.values()}
+    lines = [f"# {exp.name}: summary", ""]
+    lines += ["## Trials", ""]
+    for cond in exp.conditions.values():
+        lines.append(
+            f"- `{cond.name}` ({figures.label(cond)}): {len(cond.trials)} complete, "
+            f"seeds {', '.join(map(str, cond.seeds))}"
+        )
+    if exp.name == "curriculum":
+        for cond in exp.conditions.values():
+            missing = sorted(set(range(10)) - set(cond.seeds))
+            if missing:
+                lines.append(
+                    f"- `{cond.name}`: missing seeds {', '.join(map(str, missing))} "
+                    "of the paper's 0–9"
+                )
+    for trial, why in exp.excluded:
+        lines.append(f"- excluded `{trial}`: {why}")
+    lines += [
+        "",
+        "## Assumptions (SPEC §2), as read from the runs' configs",
+        "",
+        "| what | key | value |",
+        "|---|---|---|",
+    ]
+    for what, keys in ASSUMPTIONS:
+        for key in keys:
+            lines.append(f"| {what} | `{key}` | `{_values(exp, key)}` |")
+    versions = {json.dumps(t.meta.get("versions", {}), sort_keys=True) for t in exp.trials}
+    gits = [t.meta.get("git") or {} for t in exp.trials]
+    commits = {f"{g.get('commit')}{' (dirty)' if g.get('dirty') else ''}" for g in gits}
+    lines += ["", "## Versions", "", f"- git: {', '.join(sorted(commits))}"]
+    lines += [f"- packages: {v}" for v in sorted(versions)]
+    lines += ["", "## Where the trials ran", ""]
+    lines += ["| trial | CPU | AVX-512 BF16 | AMX | precision | device | commit |"]
+    lines += ["|---|---|---|---|---|---|---|"]
+    for t in exp.trials:
+        cpu = t.meta.get("cpu") or {}
+        flag = {True: "yes", False: "no", None: "?"}
+        lines.append(
+            f"| {t.name} | {cpu.get('model', '?')} | {flag[cpu.get('avx512_bf16')]} | "
+            f"{flag[cpu.get('amx_bf16')]} | {_get(t.config, 'agent.precision')} | "
+            f"{t.meta.get('device', '?')} | {str((t.meta.get('git') or {}).get('commit'))[:7]} |"
+        )
+    lines += [
+        "",
+        "## Statistics",
+        "",
+        f"Final score of a trial: mean test-run steps over its last {FINAL_EVALS} evaluations with "
+        "all robots. IQM with a 95 % bootstrap interval over seeds (scipy.stats).",
+        "",
+    ]
+    for cond in exp.conditions.values():
+        reach = steps_to_target(cond)
+        lines.append(
+            f"- {figures.label(cond)}: IQM of final scores {iqm(final_scores(cond))}; "
+            f"mean curve reaches {TARGET_STEPS} steps at {_fmt_steps(reach['multi_step'])} "
+            f"three-robot steps, {_fmt_steps(reach['env_step'])} environment steps"
+        )
+    with_c, without = by_curriculum.get("slow_first"), by_curriculum.get("none")
+    if with_c and without:
+        comp = prob_improvement(final_scores(with_c), final_scores(without))
+        lines.append(
+            f"- P(curriculum > no curriculum) on final scores: {comp.probability:.2f} "
+            f"(Mann–Whitney p = {comp.p_value:.3f})"
+        )
+    lines += ["", "## Verdicts", ""]
+    walls = (
+        verdict_walls_first(fig6)
+        if fig6 is not None
+        else ("inconclusive", "no no-curriculum trials")
+    )
+    for name, (verdict, numbers) in (
+        ("(a) wall collisions fall before robot collisions", walls),
+        ("(b) fast robots overtake the slow one", verdict_overtakes(overtakes)),
+        ("(c) the curriculum speeds learning up", verdict_curriculum(with_c, without)),
+    ):
+        lines.append(f"- {name}: **{verdict}**: {numbers}")
+    lines += _stage_section(exp)
+    if chosen:
+        lines += ["", "## Drawn test runs (trajectory.png)", ""]
+        lines += [f"- {what}: {where}" for what, where in chosen.items()]
+    path = out / "summary.md"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def _stage_section(exp: Experiment) -> list[str]:
+    """The curriculum examined stage by stage (mrbench/report/stages.py)."""
+    agents = exp.trials[0].config["robots"]["agents"]
+    slow = min(agents, key=lambda a: agents[a])
+    last = max(int(t.evals["env_step"].max()) for t in exp.trials)
+    every = int(exp.trials[0].config["train"]["eval_every"])
+    edges = sorted({every * round(last * i / 4 / every) for i in range(5)} | {last})
+    return [
+        "",
+        "## The curriculum, stage by stage",
+        "",
+        "Mean over seeds of each seed's value, 95 % bootstrap interval over seeds, n seeds.",
+        "",
+        "### Test runs per stage: length, and which robot ended them and how",
+        "",
+        *stages.markdown(stages.test_run_table(exp)),
+        "",
+        "### Training per stage and robot: collisions per window, ε",
+        "",
+        *stages.markdown(stages.training(exp)),
+        "",
+        f"### The slow robot (`{slow}`): first and last evaluation of each stage",
+        "",
+        *stages.markdown(stages.slow_skill(exp, slow)),
+        "",
+        "### What each step axis of Fig. 9 credits: mean test-run steps (three robots) by bin",
+        "",
+        *stages.markdown(stages.by_axis(exp, edges)),
+    ]
+
+
+def report(exp: Experiment, out: Path) -> list[Path]:
+    """Every file of one experiment's report into `out`."""
+    out.mkdir(parents=True, exist_ok=True)
+    without = next((c for c in exp.conditions.values() if c.curriculum == "none"), None)
+    table6 = figures.fig6(exp, without, out) if without is not None else None
+    figures.fig9(exp, out)
+    over = figures.overtakes(exp, out)
+    chosen = figures.trajectories(exp, out)
+    write(exp, out, table6, over, chosen)
+    return sorted(out.iterdir())

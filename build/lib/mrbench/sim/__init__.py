@@ -1,0 +1,1 @@
+"""The simulated world: corridor geometry, pybullet bodies, camera."""

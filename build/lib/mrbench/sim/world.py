@@ -1,0 +1,212 @@
+"""One pybullet world: walls, road, robots; synchronous moves, collisions, sensors, restart.
+
+Each world owns its own DIRECT client, so many worlds run side by side in one process
+with no shared pybullet state. Poses are planar (x, y, yaw); pybullet is used for what it
+is good at here: ray tests (distance sensors) and the reference camera (`camera=pybullet`;
+the default `camera=raycast` renders the same images without it, many worlds at once).
+Collisions are exact disc-versus-geometry tests on the arena (SPEC §2), independent of the
+renderer.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+from typing import Any, Final
+
+import numpy as np
+
+from mrbench.sim import kinematics
+from mrbench.sim.arena import Arena
+from mrbench.sim.bullet import p
+from mrbench.sim.camera import PybulletCamera
+from mrbench.sim.raycast import RaycastCamera, others_of
+
+WALL: Final = "wall"
+ROBOT: Final = "robot"
+RAY_EPS: Final[float] = 1e-5  # rays start this far outside the robot's surface
+BACKUP_STEP: Final[float] = 1e-3  # m: resolution of the restart's backing up
+
+
+class World:
+    """Robots named `agents` in one arena. Moves take actions; randomness comes from outside."""
+
+    def __init__(
+        self,
+        arena: Arena,
+        robots: Any,
+        camera: Any,
+        agents: list[str] | None = None,
+    ) -> None:
+        self.arena = arena
+        self.agents = list(agents) if agents is not None else list(robots.agents)
+        self.speeds = np.array([robots.agents[a] for a in self.agents], dtype=np.float64)
+        self.radius = float(robots.diameter) / 2
+        self.height = float(robots.height)
+        self.table = kinematics.action_table(robots.actions)
+        self.noise = (float(robots.noise.translation), float(robots.noise.rotation_deg))
+        self.sensor_range = float(robots.sensors.range)
+        count = int(robots.sensors.count)
+        self.sensor_angles = np.arange(count) * (2 * math.pi / count)  # from the heading, CCW
+        self.backup = float(robots.restart.backup)
+        self.rotate = math.radians(robots.restart.rotate_deg)
+        self.poses = np.zeros((len(self.agents), 3))  # (N, 3) x, y, yaw
+
+        self.client = p.connect(p.DIRECT)
+        road_ids, self.robot_ids = self._build()
+        values = camera.pixels
+        self.road_value = int(values.road)
+        lut = np.full(p.getNumBodies(physicsClientId=self.client) + 1, values.other, np.uint8)
+        lut[np.asarray(road_ids) + 1] = values.road
+        lut[np.asarray(self.robot_ids) + 1] = values.robot
+        self.camera: PybulletCamera | RaycastCamera
+        if camera.backend == "raycast":
+            self.camera = RaycastCamera(camera, arena, self.radius, self.height)
+        else:
+            self.camera = PybulletCamera(self.client, camera, self.radius, lut)
+
+    # --- construction --------------------------------------------------------------------
+
+    def _body(self, shape: int, x: float, y: float, z: float, yaw: float = 0.0) -> int:
+        orn = p.getQuaternionFromEuler([0, 0, yaw])
+        return p.createMultiBody(0, shape, -1, [x, y, z], orn, physicsClientId=self.client)
+
+    def _box(self, hx: float, hy: float, hz: float) -> int:
+        return p.createCollisionShape(
+            p.GEOM_BOX, halfExtents=[hx, hy, hz], physicsClientId=self.client
+        )
+
+    def _build(self) -> tuple[list[int], list[int]]:
+        boxes, cylinders = self.arena.wall_shapes()
+        h = self.arena.wall_height
+        for b in boxes:
+            self._body(self._box(b.hx, b.hy, h / 2), b.x, b.y, h / 2, b.yaw)
+        for c in cylinders:
+            shape = p.createCollisionShape(
+                p.GEOM_CYLINDER, radius=c.radius, height=h, physicsClientId=self.client
+            )
+            self._body(shape, c.x, c.y, h / 2)
+        road = [
+            self._body(self._box(b.hx, b.hy, 0.005), b.x, b.y, -0.005, b.yaw)
+            for b in self.arena.road_plates()
+        ]
+        robot_shape = p.createCollisionShape(
+            p.GEOM_CYLINDER, radius=self.radius, height=self.height, physicsClientId=self.client
+        )
+        robots = [self._body(robot_shape, 0, 0, -10 * self.height) for _ in self.agents]
+        return road, robots
+
+    def close(self) -> None:
+        if self.client >= 0:
+            p.disconnect(physicsClientId=self.client)
+            self.client = -1
+
+    def __del__(self) -> None:
+        with contextlib.suppress(Exception):  # at interpreter shutdown pybullet may be gone
+            self.close()
+
+    # --- state ---------------------------------------------------------------------------
+
+    def place(self, poses: np.ndarray) -> None:
+        """Put every robot at a pose. (N, 3) x, y, yaw."""
+        self.poses = np.array(poses, dtype=np.float64).reshape(len(self.agents), 3)
+        for i in range(len(self.agents)):
+            self._sync(i)
+
+    def _sync(self, i: int) -> None:
+        x, y, yaw = self.poses[i]
+        p.resetBasePositionAndOrientation(
+            self.robot_ids[i],
+            [x, y, self.height / 2],
+            p.getQuaternionFromEuler([0, 0, yaw]),
+            physicsClientId=self.client,
+        )
+
+    def overlaps(self, xy: np.ndarray, skip: int) -> tuple[np.ndarray, np.ndarray]:
+        """Whether discs at xy (M, 2) would overlap a wall, or a robot other than `skip`."""
+        wall = self.arena.clearance(xy) < self.radius
+        others = np.delete(self.poses[:, :2], skip, axis=0)  # (N-1, 2)
+        gaps = np.linalg.norm(xy[:, None, :] - others[None], axis=-1)  # (M, N-1)
+        robot = np.any(gaps < 2 * self.radius, axis=1)
+        return wall, robot
+
+    # --- one synchronous step ------------------------------------------------------------
+
+    def step(self, actions: np.ndarray, rng: np.random.Generator | None) -> list[str | None]:
+        """Move every robot at once, undo the moves that collide; the collision of each.
+
+        A robot whose disc would overlap a wall collides with the wall; two whose discs
+        would overlap both collide with a robot. Undoing a move can put a robot back where
+        another one just moved, so the check repeats until no new collision appears.
+        """
+        moves = kinematics.displacements(self.table, actions, self.speeds, rng, *self.noise)
+        proposed = kinematics.apply(self.poses, moves)
+        wall = self.arena.clearance(proposed[:, :2]) < self.radius  # (N,)
+        hit: list[str | None] = [WALL if w else None for w in wall]
+        while True:
+            final = np.where(np.array([h is not None for h in hit])[:, None], self.poses, proposed)
+            gaps = np.linalg.norm(final[:, None, :2] - final[None, :, :2], axis=-1)
+            np.fill_diagonal(gaps, np.inf)
+            touching = np.any(gaps < 2 * self.radius, axis=1)
+            new = [i for i, t in enumerate(touching) if t and hit[i] is None]
+            if not new:
+                break
+            for i in new:
+                hit[i] = ROBOT
+        self.poses = final
+        for i in range(len(self.agents)):
+            self._sync(i)
+        return hit
+
+    def restart(self, i: int) -> None:
+        """SPEC §2 restart: back up to `backup` m (less if that would collide), then turn
+        `rotate_deg` toward the half of the robot's own image that shows more road."""
+        x, y, yaw = self.poses[i]
+        distances = np.arange(0.0, self.backup + BACKUP_STEP / 2, BACKUP_STEP)
+        xy = np.stack([x - distances * math.cos(yaw), y - distances * math.sin(yaw)], axis=1)
+        wall, robot = self.overlaps(xy, skip=i)
+        blocked = np.flatnonzero(wall | robot)
+        last = blocked[0] - 1 if len(blocked) else len(distances) - 1
+        self.poses[i, :2] = xy[max(last, 0)]
+        self._sync(i)
+        image = self.camera.image(self.poses, i)  # (H, W) uint8
+        half = image.shape[1] // 2
+        left = np.count_nonzero(image[:, :half] == self.road_value)
+        right = np.count_nonzero(image[:, image.shape[1] - half :] == self.road_value)
+        turn = self.rotate if left > right else -self.rotate  # ties turn clockwise, the way round
+        self.poses[i, 2] = kinematics.wrap_angle(yaw + turn)
+        self._sync(i)
+
+    # --- sensing -------------------------------------------------------------------------
+
+    def sensors(self) -> np.ndarray:
+        """8 distance readings per robot, from its surface, clipped to the range. (N, 8) m."""
+        n, k = len(self.agents), len(self.sensor_angles)
+        angles = self.poses[:, 2:3] + self.sensor_angles[None]  # (N, K)
+        unit = np.stack([np.cos(angles), np.sin(angles), np.zeros_like(angles)], axis=-1)
+        centre = np.concatenate([self.poses[:, :2], np.full((n, 1), self.height / 2)], axis=1)
+        start = centre[:, None] + unit * (self.radius + RAY_EPS)
+        end = centre[:, None] + unit * (self.radius + self.sensor_range)
+        hits = p.rayTestBatch(
+            start.reshape(-1, 3).tolist(), end.reshape(-1, 3).tolist(), physicsClientId=self.client
+        )
+        fraction = np.array([h[2] if h[0] >= 0 else 1.0 for h in hits]).reshape(n, k)
+        return RAY_EPS + fraction * (self.sensor_range - RAY_EPS)
+
+    def images(self) -> np.ndarray:
+        """Every robot's camera image. (N, H, W) uint8."""
+        return self.camera.images(self.poses)
+
+
+def images_of(worlds: list[World]) -> list[np.ndarray]:
+    """Every robot's image in each world, (N, H, W) uint8 each: the ray-cast camera renders
+    all worlds in one call (the evaluation's 10 worlds step in lockstep)."""
+    camera = worlds[0].camera if worlds else None
+    same_size = len({len(w.agents) for w in worlds}) == 1
+    if not (isinstance(camera, RaycastCamera) and same_size):  # worlds share one config
+        return [w.images() for w in worlds]
+    poses = np.stack([w.poses for w in worlds])  # (W, N, 3)
+    others = others_of(poses)  # (W, N, N − 1, 2)
+    n = poses.shape[1]
+    images = camera.render(poses.reshape(-1, 3), others.reshape(len(worlds) * n, n - 1, 2))
+    return list(images.reshape(len(worlds), n, *images.shape[1:]))  # W × (N, H, W) uint8
