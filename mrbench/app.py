@@ -1,122 +1,42 @@
 """`mrbench run`: the Hydra application. compose → validate → one trial into its run folder.
 
 `main` is a plain `@hydra.main`, so every Hydra flag works (`-m`, `--cfg job`, `--info`,
-`hydra/launcher=…`). Before Hydra starts, `check_args` composes every trial the command
-would launch with the compose API, so a bad value or a folder of another config is one
-line and exit code 2 before anything is written under runs/.
+`hydra/launcher=…`). Before Hydra starts, `mrbench.precheck` composes every trial the
+command would launch, so bad input is one line and exit code 2 before anything is written.
 """
 
 from __future__ import annotations
 
 import os
+import signal
 import sys
+import threading
 import time
 import traceback
 import uuid
-from itertools import product
 from pathlib import Path
 from typing import Any
 
 import hydra
 import pandas as pd
 from hydra.core.hydra_config import HydraConfig
-from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
 from mrbench import trial as trial_lib
-from mrbench.config import CONF_DIR, ConfigError, compose, validate
+from mrbench.config import CONF_DIR, ConfigError, validate
+from mrbench.precheck import task_overrides
 from mrbench.progress import Progress, append_result
 from mrbench.record import Recorder
-from mrbench.runs import Busy, CheckpointError, ConfigMismatch, TrialFolder, now, trial_dir
-
-# Hydra flags that take a value (the value is not an override).
-_VALUE_FLAGS = {"-c", "--cfg", "-p", "--package", "-cn", "--config-name", "-cp", "--config-path"}
-_VALUE_FLAGS |= {"-cd", "--config-dir", "--experimental-rerun"}
-_INFO_VALUES = {"all", "config", "defaults", "defaults-tree", "plugins", "searchpath"}
-_NO_RUN = {
-    "-h",
-    "--help",
-    "-hh",
-    "--hydra-help",
-    "--info",
-    "--version",
-    "--shell-completion",
-    "-sc",
-}
-
-
-# --- before Hydra: every trial of the command, composed and checked --------------------
-
-
-def split_args(args: list[str]) -> tuple[list[str], bool, bool]:
-    """(overrides, multirun flag given, the command runs trials at all)."""
-    overrides, multirun, runs = [], False, True
-    i = 0
-    while i < len(args):
-        arg = args[i]
-        if arg in ("-m", "--multirun"):
-            multirun = True
-        elif arg in _NO_RUN or arg.startswith("--info=") or arg in ("-c", "--cfg"):
-            runs = False
-            value = args[i + 1] if i + 1 < len(args) else None
-            if arg in ("-c", "--cfg") or (arg == "--info" and value in _INFO_VALUES):
-                i += 1
-        elif arg in _VALUE_FLAGS:
-            i += 1
-        elif not arg.startswith("-"):
-            overrides.append(arg)
-        i += 1
-    return overrides, multirun, runs
-
-
-def expand(overrides: list[str], multirun: bool) -> list[list[str]]:
-    """The override list of each job Hydra's basic sweeper would launch."""
-    parser = OverridesParser.create()
-    try:
-        parsed = parser.parse_overrides(overrides)
-    except Exception as err:  # hydra's parser raises its own exception types
-        raise ConfigError(str(err).splitlines()[0]) from None
-    first = [
-        f"{o.get_key_element()}={next(iter(o.sweep_string_iterator()))}"
-        if o.is_sweep_override()
-        else o.input_line
-        for o in parsed
-    ]
-    head = compose(first, hydra=True)
-    multirun = multirun or head.hydra.mode == RunMode.MULTIRUN
-    if not multirun:
-        if any(o.is_sweep_override() for o in parsed):
-            raise ConfigError(f"a sweep ({', '.join(overrides)}) needs -m (--multirun)")
-        return [overrides]
-    params = head.hydra.sweeper.params or {}
-    items = [f"{k}={v}" for k, v in params.items()] + overrides
-    by_key: dict[str, list[str]] = {}
-    for o in parser.parse_overrides(items):
-        key = o.get_key_element()
-        if o.is_sweep_override():
-            by_key[key] = [f"{key}={v}" for v in o.sweep_string_iterator()]
-        else:
-            by_key[key] = [o.input_line]
-    return [list(job) for job in product(*by_key.values())]
-
-
-def check_args(args: list[str]) -> int:
-    """Compose and check every trial; raise ConfigError (or ConfigMismatch) on the first bad one."""
-    overrides, multirun, runs = split_args(args)
-    if not runs:
-        return 0
-    jobs = expand(overrides, multirun)
-    for job in jobs:
-        cfg = compose(job)
-        if not cfg.run.fresh:
-            TrialFolder(trial_dir(cfg, _task_overrides(job))).check_config(cfg)
-    return len(jobs)
-
-
-def _task_overrides(overrides: list[str]) -> list[str]:
-    return [o for o in overrides if not o.lstrip("+~").startswith("hydra")]
-
+from mrbench.runs import (
+    Busy,
+    CheckpointError,
+    ConfigMismatch,
+    MetaError,
+    TrialFolder,
+    now,
+    trial_dir,
+)
 
 # --- inside Hydra: one trial ------------------------------------------------------------
 
@@ -128,6 +48,12 @@ class StoreHook(trial_lib.Hook):
         self, folder: TrialFolder, cfg: DictConfig, progress: Progress, recorder: Recorder | None
     ) -> None:
         self.folder, self.cfg, self.progress, self.recorder = folder, cfg, progress, recorder
+
+    def on_stage(self, trial: trial_lib.Trial) -> None:
+        if self.recorder is not None and trial.stage_step == 0:  # not again on a resume
+            self.recorder.on_stage(
+                trial.env_step, list(trial.stage.present), trial.obs, trial.infos
+            )
 
     def on_step(self, trial: trial_lib.Trial, actions: dict, infos: dict) -> None:
         self.progress.update(trial.env_step)
@@ -184,6 +110,8 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
                 recorder = Recorder(folder.path, cfg, trial_id)
                 recorder.start((state or {}).get("env_step", 0))
             hook = StoreHook(folder, cfg, progress, recorder)
+            main_thread = threading.current_thread() is threading.main_thread()
+            previous = signal.signal(signal.SIGTERM, _interrupt) if main_thread else None
             try:
                 outcome = trial_lib.run(cfg, hook, resume=state)
             except Exception as err:
@@ -195,6 +123,9 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
             except KeyboardInterrupt:
                 folder.write_meta(status="interrupted", ended=now())
                 raise
+            finally:
+                if main_thread:
+                    signal.signal(signal.SIGTERM, previous)
             folder.write_tables(outcome.train.to_dict("records"), outcome.evals.to_dict("records"))
             folder.finish(outcome.learners)
             if recorder is not None:
@@ -205,8 +136,10 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
             )
     except Busy as err:
         return result | {"status": "busy", "error": str(err)}
-    except (ConfigMismatch, ConfigError) as err:
+    except (ConfigMismatch, ConfigError, MetaError) as err:
         return result | {"status": "refused", "error": str(err)}
+    except OSError as err:  # the folder cannot be made or written
+        return result | {"error": f"{type(err).__name__}: {err}"}
     except CheckpointError as err:
         folder.write_meta(status="failed", ended=now(), error=str(err))
         return result | {"error": f"{err} (add run.fresh=true to start over)"}
@@ -228,6 +161,10 @@ def _summary(folder: TrialFolder, result: dict[str, Any]) -> dict[str, Any]:
     return result
 
 
+def _interrupt(signum: int, frame: Any) -> None:
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
 def _warn(message: str) -> None:
     print(f"mrbench: warning: {message}", file=sys.stderr)
 
@@ -237,7 +174,7 @@ def main(cfg: DictConfig) -> None:
     hc = HydraConfig.get()
     if os.getcwd() != hc.runtime.cwd:  # a remote worker (ray, submitit): paths are relative
         os.chdir(hc.runtime.cwd)
-    overrides = _task_overrides(list(hc.overrides.task))
+    overrides = task_overrides(list(hc.overrides.task))
     results = Path(hc.sweep.dir if hc.mode == RunMode.MULTIRUN else hc.run.dir)
     try:
         cfg = validate(cfg)

@@ -9,27 +9,26 @@ evaluation counts.
 
 from __future__ import annotations
 
-import contextlib
 import multiprocessing
 import os
 import resource
 import time
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 import torch
 from torch.utils.flop_counter import FlopCounterMode
 
-from mrbench.config import CAMERA_BACKENDS, PRECISIONS, compose
+from mrbench.config import CAMERA_BACKENDS, compose
 from mrbench.env import MultiRobotEnv
 from mrbench.evaluate import Evaluator
 from mrbench.heap import keep_freed_memory
 from mrbench.learn.curriculum import stages
 from mrbench.learn.dqn import DQNAgent, Mode
 from mrbench.learn.group import LearnerGroup, update_all
+from mrbench.machine import choose_precision, cpu_info
 from mrbench.sim.world import images_of
 from mrbench.trial import evaluation_steps, together
 
@@ -55,21 +54,11 @@ def _time(
 
 
 def cpu(cfg: Any) -> dict[str, Any]:
-    """The CPU's model and the bf16 units torch can use (AMX tiles, AVX-512 BF16)."""
-    model, flags = "unknown", set()
-    with contextlib.suppress(OSError):
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            key, _, value = line.partition(":")
-            if key.strip() == "model name":
-                model = value.strip()
-            elif key.strip() == "flags":
-                flags = set(value.split())
-    return {
-        "model": model,
-        "amx_bf16": "amx_bf16" in flags,
-        "avx512_bf16": "avx512_bf16" in flags,
-        "precision": str(cfg.agent.precision),
-    }
+    """The CPU's model, its bf16 units (AMX tiles, AVX-512 BF16) and the precision the
+    measured config takes here, with why."""
+    info = cpu_info()
+    precision, reason = choose_precision(str(cfg.agent.precision), str(cfg.device), info)
+    return info | {"requested": str(cfg.agent.precision), "precision": precision, "why": reason}
 
 
 def matmul_peak(
@@ -129,7 +118,7 @@ def bench(steps: int = 150, overrides: list[str] | tuple[str, ...] = ()) -> dict
     flops = update_flops(cfg)
     results["update_gflop"] = flops / 1e9
     updates = {}
-    for precision in PRECISIONS:
+    for precision in ("fp32", "bf16"):
         agent = _agent(conf(small, f"agent.precision={precision}"))
         updates[precision] = {"ms": 1e3 * _time(agent.update, 20, sync=sync)}
     group = LearnerGroup([_agent(cfg, k) for k in range(3)])
@@ -276,9 +265,33 @@ def trial_seconds(c: Any, rates: dict[str, float], test_step_s: float) -> float:
     return seconds + len(evaluation_steps(c)) * runs * steps * test_step_s
 
 
+def trial_updates(c: Any) -> int:
+    """DQN updates in one trial of config `c`: one per learning robot and step, after each
+    robot's first `agent.warmup` learning steps."""
+    learned = dict.fromkeys(c.robots.agents, 0)
+    updates = 0
+    for stage in stages(c.curriculum, list(c.robots.agents), int(c.train.steps)):
+        for a in stage.learning:
+            warm = max(0, int(c.agent.warmup) - learned[a])
+            updates += max(0, stage.steps - warm)
+            learned[a] += stage.steps
+    return updates
+
+
+def floor_seconds(updates: int, gflop: float, peaks: dict[str, float], precision: str) -> float:
+    """A trial's compute floor: its updates at the measured matmul peak of their precision.
+    Under bf16 the online network's forward and backward (≈ 2/3 of an update's FLOPs) run
+    in bf16, the target forward (≈ 1/3) in fp32."""
+    if precision == "bf16":
+        per_update = gflop * (2 / 3 / peaks["bf16"] + 1 / 3 / peaks["fp32"])
+    else:
+        per_update = gflop / peaks["fp32"]
+    return updates * per_update
+
+
 def project(results: dict[str, Any], cores: int, overrides: list[str]) -> dict[str, Any]:
     """The paper experiment's wall time from the measured rates and its real job list."""
-    from mrbench.app import expand  # the jobs `mrbench run +experiment=curriculum` launches
+    from mrbench.precheck import expand  # the jobs `mrbench run +experiment=curriculum` launches
 
     rates = results["trial_steps_per_s_all_cores"]  # every core busy, as under joblib
     test_step_s = rates["eval_ms_per_test_step"] / 1e3
@@ -286,8 +299,18 @@ def project(results: dict[str, Any], cores: int, overrides: list[str]) -> dict[s
     per_job = [(str(c.curriculum.name), trial_seconds(c, rates, test_step_s)) for c in jobs]
     per_trial = dict(per_job)
     total = sum(s for _, s in per_job) / cores  # joblib: one trial per core
+    peaks, precision = results["matmul_peak_gflops_per_core"], results["cpu"]["precision"]
+    floors = {
+        str(c.curriculum.name): floor_seconds(
+            trial_updates(c), results["update_gflop"], peaks, precision
+        )
+        for c in jobs
+    }
     return {
         "projected_trial_s": per_trial,
+        "trial_updates": {str(c.curriculum.name): trial_updates(c) for c in jobs},
+        "trial_floor_s": floors,
+        "floor_ratio": {k: per_trial[k] / floors[k] for k in floors},
         "projected_full_experiment_s": total,
         "assumptions": (
             f"{len(jobs)} trials on {cores} processes of one thread (joblib), perfectly packed; "
@@ -304,7 +327,9 @@ def table(results: dict[str, Any]) -> str:
     info = results["cpu"]
     lines = [
         f"cpu: {info['model']} (AMX bf16: {info['amx_bf16']}, AVX-512 BF16: "
-        f"{info['avx512_bf16']}); agent.precision={info['precision']}, device={results['device']}",
+        f"{info['avx512_bf16']}); device={results['device']}",
+        f"agent.precision={info.get('requested', info['precision'])} takes {info['precision']}: "
+        f"{info.get('why', '')}",
         f"matmul peak per core: fp32 {results['matmul_peak_gflops_per_core']['fp32']:.0f} GFLOP/s, "
         f"bf16 {results['matmul_peak_gflops_per_core']['bf16']:.0f} GFLOP/s",
         f"DQN update ({results['update_gflop']:.2f} GFLOP):",
@@ -346,7 +371,14 @@ def table(results: dict[str, Any]) -> str:
         f"peak RSS (3 full replay memories, 10 test worlds): {results['peak_rss_mb']:.0f} MB"
     )
     for name, s in results["projected_trial_s"].items():
-        lines.append(f"projected trial ({name}): {s / 60:.0f} min")
+        floor = results.get("trial_floor_s", {}).get(name)
+        extra = (
+            f"; floor {floor / 60:.0f} min ({results['trial_updates'][name]:,} updates at the "
+            f"matmul peak), floor_ratio {s / floor:.2f}"
+            if floor
+            else ""
+        )
+        lines.append(f"projected trial ({name}): {s / 60:.0f} min{extra}")
     lines.append(
         f"projected_full_experiment_s: {results['projected_full_experiment_s']:.0f} "
         f"({results['projected_full_experiment_s'] / 3600:.1f} h)"

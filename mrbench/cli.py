@@ -39,8 +39,7 @@ def main() -> None:
 )
 def run(ctx: typer.Context) -> None:
     """Run trials with Hydra: `+experiment=curriculum` is the paper; any Hydra flag works."""
-    from mrbench.app import check_args
-    from mrbench.app import main as hydra_main
+    from mrbench.precheck import check_args
     from mrbench.runs import ConfigMismatch
 
     args = list(ctx.args)
@@ -48,6 +47,8 @@ def run(ctx: typer.Context) -> None:
         check_args(args)
     except (ConfigError, ConfigMismatch) as err:
         raise fail(str(err)) from None
+    from mrbench.app import main as hydra_main  # torch, the simulator: only to run trials
+
     sys.argv = ["mrbench run", *args]
     hydra_main()
 
@@ -125,21 +126,38 @@ def view(
     save: Annotated[
         Path | None, typer.Option(help="write recording and blueprint to one .rrd instead")
     ] = None,
+    host: Annotated[
+        str, typer.Option(help="--web: the address to listen on (0.0.0.0: the network too)")
+    ] = "127.0.0.1",
+    port: Annotated[int, typer.Option(help="--web: the recording's (gRPC) port")] = 9876,
+    web_port: Annotated[int, typer.Option(help="--web: the web viewer's (HTTP) port")] = 9090,
 ) -> None:
     """Open a trial's recording in the rerun viewer, laid out for it (analytics off)."""
     import subprocess
     import tempfile
+    from urllib.parse import quote
 
     import yaml
 
-    from mrbench.record import RECORDING, disable_analytics, rerun_command, save_blueprint
+    from mrbench.record import (
+        RECORDING,
+        disable_analytics,
+        longest_traced_run,
+        rerun_command,
+        save_blueprint,
+    )
 
     recording = run_dir / RECORDING
+    config = run_dir / "config.yaml"
+    if not config.is_file():
+        raise fail(f"RUN_DIR {run_dir}: no config.yaml (not a trial folder of `mrbench run`)")
     if not recording.is_file():
-        raise fail(f"RUN_DIR {run_dir}: no {RECORDING} (is it a trial folder of `mrbench run`?)")
-    agents = list(yaml.safe_load((run_dir / "config.yaml").read_text())["robots"]["agents"])
+        meta = run_dir / "meta.json"
+        why = "its run recorded nothing (run.record_every=0)" if meta.is_file() else "not yet"
+        raise fail(f"RUN_DIR {run_dir}: no {RECORDING}: {why}")
+    agents = list(yaml.safe_load(config.read_text())["robots"]["agents"])
     with tempfile.TemporaryDirectory() as tmp:
-        layout = save_blueprint(Path(tmp) / "mrbench.rbl", agents)
+        layout = save_blueprint(Path(tmp) / "mrbench.rbl", agents, longest_traced_run(run_dir))
         if save is not None:
             if save.suffix != ".rrd":
                 raise fail(f"--save {save}: must end in .rrd")
@@ -157,10 +175,29 @@ def view(
             typer.echo(str(save))
             return
         disable_analytics()
-        command = [rerun_command(), *(["--web-viewer"] if web else []), str(recording), str(layout)]
-        code = subprocess.run(command, check=False).returncode
-    if code:
-        raise typer.Exit(code)
+        if not web:
+            code = subprocess.run([rerun_command(), str(recording), str(layout)]).returncode
+            if code:
+                raise typer.Exit(code)
+            return
+        command = [rerun_command(), "--web-viewer", "--bind", host, "--port", str(port)]
+        command += ["--web-viewer-port", str(web_port), str(recording), str(layout)]
+        shown = "localhost" if host in ("127.0.0.1", "0.0.0.0", "::") else host
+        source = quote(f"rerun+http://{shown}:{port}/proxy", safe="")
+        typer.echo(
+            f"mrbench: the recording is at http://{shown}:{web_port}/?url={source} "
+            f"(listening on {host}; Ctrl-C stops it)",
+            err=True,
+        )
+        log = Path(tmp) / "rerun.log"
+        with open(log, "w") as out:
+            try:
+                code = subprocess.run(command, stdout=out, stderr=out).returncode
+            except KeyboardInterrupt:
+                return
+        if code:
+            tail = log.read_text().strip().splitlines()[-1:] or ["(no output)"]
+            raise fail(f"the rerun viewer stopped (exit {code}): {tail[0]}")
 
 
 @app.command()

@@ -7,6 +7,7 @@ Every bad value is refused here, before a world is built or anything is written,
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Final
@@ -194,7 +195,7 @@ SCHEMAS: Final[dict[str, type]] = {
 }
 DEVICES: Final = ("cpu", "cuda")
 TOGETHER: Final = ("auto", "true", "false")  # agent.update_together; auto: on CUDA only
-PRECISIONS: Final = ("fp32", "bf16")
+PRECISIONS: Final = ("auto", "fp32", "bf16")  # auto: mrbench/machine.py decides
 ARENA_KINDS: Final = ("ring", "oval")
 CAMERA_BACKENDS: Final = ("pybullet", "raycast")
 
@@ -205,6 +206,20 @@ CAMERA_BACKENDS: Final = ("pybullet", "raycast")
 def group_options(group: str) -> list[str]:
     """The options a user may pick for a config group (files starting with `_` are parts)."""
     return sorted(p.stem for p in (CONF_DIR / group).glob("*.yaml") if not p.stem.startswith("_"))
+
+
+def groups_help() -> str:
+    """`mrbench run --help`'s groups, one line each, without the `_` parts Hydra lists."""
+    groups = sorted(p.name for p in CONF_DIR.iterdir() if p.is_dir())
+    return "\n".join(f"{g}: {', '.join(group_options(g))}" for g in groups)
+
+
+# ${pid:} makes two commands started in the same second use two Hydra output folders;
+# ${mrbench_groups:} is the help's list of groups and their options.
+OmegaConf.register_new_resolver(
+    "pid", os.getpid, replace=True, use_cache=True
+)  # workers: the cache travels with the config
+OmegaConf.register_new_resolver("mrbench_groups", groups_help, replace=True)
 
 
 def _check_group_choices(overrides: list[str]) -> None:
@@ -292,6 +307,10 @@ def validate(cfg: DictConfig) -> DictConfig:
         )
     threads = cfg.get("threads", 1)
     _require(isinstance(threads, int) and threads >= 1, "threads", threads, "an integer >= 1")
+    scale = cfg.curriculum.scale
+    _require(
+        isinstance(scale, int | float) and scale > 0, "curriculum.scale", scale, "a number > 0"
+    )
     stages(cfg.curriculum, list(cfg.robots.agents), int(cfg.train.steps))
     return cfg
 
@@ -398,6 +417,12 @@ def _check_agent(agent: Any) -> None:
     for key in ("target_update", "batch_size", "replay_capacity"):
         _require(agent[key] >= 1, f"agent.{key}", agent[key], "an integer >= 1")
     _require(agent.replay_capacity >= 2, "agent.replay_capacity", agent.replay_capacity, ">= 2")
+    _require(
+        agent.replay_capacity >= agent.batch_size,
+        "agent.replay_capacity",
+        agent.replay_capacity,
+        f">= agent.batch_size={agent.batch_size} (a batch is drawn from it)",
+    )
     _require(agent.warmup >= 1, "agent.warmup", agent.warmup, "an integer >= 1")
     _require(
         agent.precision in PRECISIONS, "agent.precision", agent.precision, f"one of {PRECISIONS}"

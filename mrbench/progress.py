@@ -18,7 +18,7 @@ from hydra.experimental.callback import Callback
 from omegaconf import DictConfig
 
 RESULTS: Final = "mrbench_results.jsonl"
-EXIT_CODES: Final = {"failed": 1, "refused": 2}
+EXIT_CODES: Final = {"failed": 1, "refused": 2, "busy": 3, "interrupted": 130}
 
 
 class Progress:

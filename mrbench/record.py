@@ -22,7 +22,7 @@ import rerun as rr
 import rerun.blueprint as rrb
 from omegaconf import DictConfig
 
-from mrbench.draw import ROBOT_COLOURS
+from mrbench.palette import robot_rgb
 from mrbench.sim.arena import Arena, Box
 
 APP_ID: Final = "mrbench"
@@ -33,10 +33,7 @@ TRAIL_EVERY: Final[int] = 20  # eval steps between trajectory strips (each holds
 
 
 def _colour(i: int) -> tuple[int, int, int]:
-    import matplotlib.colors as mcolors
-
-    r, g, b = mcolors.to_rgb(ROBOT_COLOURS[i % len(ROBOT_COLOURS)])
-    return int(255 * r), int(255 * g), int(255 * b)
+    return robot_rgb(i)
 
 
 def _box_strip(b: Box) -> np.ndarray:
@@ -168,6 +165,14 @@ class Recorder:
         self.stream.reset_time()
         self.stream.set_time(timeline, sequence=t)
 
+    def on_stage(self, step: int, present: list[str], obs: dict, infos: dict) -> None:
+        """The robots where a stage starts, so the `step` timeline has them from its start."""
+        self._at("step", step)
+        poses = np.array([infos[a]["pose"] for a in present])
+        sensors = np.array([infos[a]["sensors"] for a in present])
+        images = np.stack([obs[a][0] for a in present])
+        self._log_robots("world", present, poses, sensors, images)
+
     def on_step(self, step: int, present: list[str], obs: dict, infos: dict) -> None:
         hits = [(a, infos[a]["collision"]) for a in present if infos[a]["collision"]]
         if step % self.every and not hits:
@@ -213,35 +218,75 @@ def rerun_command() -> str:
     return str(local) if local.exists() else "rerun"
 
 
-def blueprint(agents: list[str]) -> rrb.Blueprint:
-    """Top-down arena, one view per camera, the metrics; laid out for a trial."""
+def blueprint(agents: list[str], test_run: str | None = None) -> rrb.Blueprint:
+    """Two tabs: training (top-down arena, one view per camera, the metrics) on the `step`
+    timeline, where the viewer opens, so every view has data at the first look; and, if
+    given, one traced test run (`eval/<k>/run_<j>`) the same way on the `eval` timeline."""
     cameras = [
         rrb.Spatial2DView(origin=f"world/robots/{a}/camera", name=f"{a} camera") for a in agents
     ]
-    return rrb.Blueprint(
-        rrb.Horizontal(
-            rrb.Spatial2DView(
-                origin="world",
-                name="arena (top-down)",
-                contents=[
-                    "world/arena/**",
-                    "world/robots/*/body",
-                    "world/robots/*/heading",
-                    "world/robots/*/sensors",
-                ],
-            ),
-            rrb.Vertical(
-                *cameras, rrb.TimeSeriesView(origin="metrics", name="collisions per window")
-            ),
-            column_shares=[2, 1],
+    training = rrb.Horizontal(
+        rrb.Spatial2DView(
+            origin="world",
+            name="arena (top-down)",
+            contents=[
+                "world/arena/**",
+                "world/robots/*/body",
+                "world/robots/*/heading",
+                "world/robots/*/sensors",
+            ],
         ),
+        rrb.Vertical(*cameras, rrb.TimeSeriesView(origin="metrics", name="collisions per window")),
+        column_shares=[2, 1],
+        name="training (timeline: step)",
+    )
+    tabs: list[Any] = [training]
+    if test_run is not None:
+        robots = f"{test_run}/robots"
+        tabs.append(
+            rrb.Horizontal(
+                rrb.Spatial2DView(
+                    origin="/",
+                    name=f"{test_run} (top-down)",
+                    contents=[
+                        "world/arena/**",
+                        f"{robots}/*/body",
+                        f"{robots}/*/heading",
+                        f"{robots}/*/sensors",
+                        f"{test_run}/trajectories",
+                    ],
+                ),
+                rrb.Vertical(
+                    *[
+                        rrb.Spatial2DView(origin=f"{robots}/{a}/camera", name=f"{a} camera")
+                        for a in agents
+                    ],
+                    rrb.TextLogView(origin=f"{test_run}/events", name="collisions"),
+                ),
+                column_shares=[2, 1],
+                name="test run (timeline: eval)",
+            )
+        )
+    return rrb.Blueprint(
+        rrb.Tabs(*tabs, active_tab=0),
+        rrb.TimePanel(timeline="step"),
         collapse_panels=True,
     )
 
 
-def save_blueprint(path: Path, agents: list[str]) -> Path:
-    blueprint(agents).save(APP_ID, str(path))
+def save_blueprint(path: Path, agents: list[str], test_run: str | None = None) -> Path:
+    blueprint(agents, test_run).save(APP_ID, str(path))
     return path
+
+
+def longest_traced_run(folder: Path) -> str | None:
+    """`eval/<k>/run_<j>`: the longest test run of the trial's last traced evaluation."""
+    traces = sorted((folder / "trajectories").glob("eval-*.npz"))
+    if not traces:
+        return None
+    with np.load(traces[-1]) as data:
+        j = int(np.argmax(data["steps"]))
+    return f"eval/{int(traces[-1].stem.split('-')[1])}/run_{j}"
 
 
 def disable_analytics() -> None:

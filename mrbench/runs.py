@@ -11,6 +11,7 @@ one; a folder whose stored config differs from the new one is refused.
 from __future__ import annotations
 
 import contextlib
+import csv
 import datetime as dt
 import fcntl
 import io
@@ -26,11 +27,9 @@ from pathlib import Path
 from typing import Any, Final
 
 import numpy as np
-import pandas as pd
-import torch
 from omegaconf import DictConfig, OmegaConf
 
-from mrbench.machine import cpu_info
+from mrbench.machine import choose_precision, cpu_info
 
 CHECKPOINTS_KEPT: Final[int] = 2
 _UMASK: Final[int] = os.umask(0o022)
@@ -45,6 +44,10 @@ class Busy(RuntimeError):
 
 class ConfigMismatch(ValueError):
     """The folder holds a trial of another config."""
+
+
+class MetaError(ValueError):
+    """A trial folder's meta.json exists but cannot be read: never guess what it held."""
 
 
 class CheckpointError(RuntimeError):
@@ -112,6 +115,8 @@ def atomic_write(path: Path, data: bytes | str) -> None:
 
 def to_tensors(obj: Any) -> Any:
     """numpy arrays → tagged tensors, so `torch.load(weights_only=True)` can read them."""
+    import torch  # only where checkpoints are read or written: `ls` stays quick
+
     if isinstance(obj, np.ndarray):
         return {"__ndarray__": torch.from_numpy(np.ascontiguousarray(obj))}
     if isinstance(obj, torch.Tensor) and obj.untyped_storage().nbytes() > obj.nbytes:
@@ -125,6 +130,7 @@ def to_tensors(obj: Any) -> Any:
 
 def from_tensors(obj: Any) -> Any:
     """The inverse of `to_tensors`."""
+
     if isinstance(obj, dict):
         if obj.keys() == {"__ndarray__"}:
             return obj["__ndarray__"].numpy()
@@ -172,10 +178,39 @@ class TrialFolder:
 
     # metadata
     def meta(self) -> dict[str, Any]:
+        """The folder's meta.json ({} where there is none); `MetaError` if unreadable."""
+        path = self.path / "meta.json"
         try:
-            return json.loads((self.path / "meta.json").read_text())
-        except (FileNotFoundError, json.JSONDecodeError):
+            meta = json.loads(path.read_text())
+        except FileNotFoundError:
             return {}
+        except (OSError, ValueError) as err:
+            raise MetaError(
+                f"{path} cannot be read ({type(err).__name__}: {str(err).splitlines()[0]}); "
+                "repair or delete it (its train.csv and eval.csv are kept), or add run.fresh=true"
+            ) from None
+        if not isinstance(meta, dict):
+            raise MetaError(f"{path} is not a JSON object; repair or delete it")
+        return meta
+
+    def live(self) -> bool:
+        """Whether a process holds the folder's lock now (a trial is being written)."""
+        if not (self.path / ".lock").is_file():
+            return False
+        try:
+            with open(self.path / ".lock", "a+") as handle:
+                fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                fcntl.flock(handle, fcntl.LOCK_UN)
+        except BlockingIOError:
+            return True
+        except OSError:
+            return False
+        return False
+
+    def resume_step(self) -> int:
+        """The step a resumed trial would start from: its newest checkpoint's."""
+        files = self._checkpoint_files()
+        return int(files[-1].stem.split("-")[1]) if files else 0
 
     def write_meta(self, **changes: Any) -> dict[str, Any]:
         meta = self.meta() | changes
@@ -183,6 +218,14 @@ class TrialFolder:
         return meta
 
     def start_meta(self, cfg: DictConfig, total_steps: int) -> None:
+        precision, reason = choose_precision(str(cfg.agent.precision), str(cfg.device), cpu_info())
+        before = self.meta().get("precision")
+        if before is not None and before != precision and self.meta().get("steps_done"):
+            raise ConfigMismatch(
+                f"{self.path} was trained in {before} up to step {self.meta()['steps_done']:,}; "
+                f"agent.precision={cfg.agent.precision} takes {precision} here ({reason}): "
+                f"resume it where that takes {before}, or add run.fresh=true to start over"
+            )
         self.write_meta(
             status="running",
             started=self.meta().get("started", now()),
@@ -195,6 +238,8 @@ class TrialFolder:
             versions=_versions(),
             host=socket.gethostname(),
             cpu=cpu_info(),
+            precision=precision,
+            precision_reason=reason,
             python=platform.python_version(),
             threads=int(cfg.threads),
             device=str(cfg.device),
@@ -228,7 +273,7 @@ class TrialFolder:
         for item in self.path.iterdir():
             if item.name == ".lock":
                 continue
-            if item.is_dir():
+            if item.is_dir():  # checkpoints/, trajectories/, recording.parts/
                 for sub in sorted(item.rglob("*"), reverse=True):
                     sub.unlink() if sub.is_file() else sub.rmdir()
                 item.rmdir()
@@ -252,6 +297,8 @@ class TrialFolder:
 
     # tables
     def write_tables(self, train_rows: list[dict], eval_rows: list[dict]) -> None:
+        import pandas as pd
+
         for name, rows in (("train.csv", train_rows), ("eval.csv", eval_rows)):
             atomic_write(self.path / name, pd.DataFrame(rows).to_csv(index=False))
 
@@ -279,6 +326,9 @@ class TrialFolder:
 
     # checkpoints
     def save_checkpoint(self, state: dict[str, Any], step: int) -> Path:
+        """The trial's whole state at `step`; only the newest CHECKPOINTS_KEPT stay."""
+        import torch
+
         buffer = io.BytesIO()
         torch.save(to_tensors(state), buffer)
         path = self.checkpoints / f"ckpt-{step:09d}.pt"
@@ -293,6 +343,8 @@ class TrialFolder:
     def load_checkpoint(self, warn: Any = None) -> dict[str, Any] | None:
         """The newest readable checkpoint's state; an unreadable one falls back to the one
         before it (with a warning naming the file); None if there is none at all."""
+        import torch  # only where checkpoints are read or written: `ls` stays quick
+
         files = self._checkpoint_files()
         errors = []
         for path in reversed(files):
@@ -312,6 +364,8 @@ class TrialFolder:
 
     def finish(self, learners: dict[str, Any]) -> None:
         """Keep only the final networks (small); the resumable checkpoints go."""
+        import torch  # only where checkpoints are read or written: `ls` stays quick
+
         buffer = io.BytesIO()
         torch.save({a: learner.q.state_dict() for a, learner in learners.items()}, buffer)
         atomic_write(self.checkpoints / "final.pt", buffer.getvalue())
@@ -327,12 +381,22 @@ def list_trials(runs_dir: Path) -> list[tuple[str, str, str, str, str]]:
     rows = []
     for meta_path in sorted(Path(runs_dir).rglob("meta.json")):
         folder = TrialFolder(meta_path.parent)
-        meta = folder.meta()
+        try:
+            meta = folder.meta()
+        except MetaError:
+            meta = {"status": "unreadable meta.json"}
+        status = str(meta.get("status", "?"))
+        if status == "running" and not folder.live():
+            status = "interrupted"  # killed: no process holds its lock
+        if status == "interrupted":
+            status += f" (resumes at step {folder.resume_step():,})"
         last = "-"
-        with contextlib.suppress(FileNotFoundError, pd.errors.EmptyDataError, KeyError):
-            evals = pd.read_csv(folder.path / "eval.csv")
-            k = evals["eval"].max()
-            last = f"#{k}: {evals[evals['eval'] == k]['steps'].mean():.1f}"
+        with contextlib.suppress(FileNotFoundError, KeyError, ValueError):
+            with open(folder.path / "eval.csv", newline="") as f:
+                table = list(csv.DictReader(f))  # the csv module: no pandas for `ls`
+            k = max(int(r["eval"]) for r in table)
+            steps = [float(r["steps"]) for r in table if int(r["eval"]) == k]
+            last = f"#{k}: {sum(steps) / len(steps):.1f}"
         stamp = meta.get("ended") or meta.get("resumed") or meta.get("started")
         age = "-"
         if stamp:
@@ -340,7 +404,7 @@ def list_trials(runs_dir: Path) -> list[tuple[str, str, str, str, str]]:
             age = _age(seconds)
         steps = f"{meta.get('steps_done', 0):,}/{meta.get('steps_total', 0):,}"
         name = meta_path.parent.relative_to(runs_dir).as_posix()
-        rows.append((name, str(meta.get("status", "?")), steps, last, age))
+        rows.append((name, status, steps, last, age))
     return rows
 
 

@@ -19,6 +19,7 @@ import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from mrbench.errors import ConfigError
+from mrbench.palette import robot_rgb
 from mrbench.sim.arena import Arena
 from mrbench.sim.raycast import RaycastCamera
 
@@ -26,8 +27,6 @@ PX_PER_M: Final[float] = 180.0  # arena panel scale
 CAMERA_SCALE: Final[int] = 5  # each camera pixel as a 5 × 5 block
 MARGIN: Final[int] = 12  # px around the arena
 FPS: Final[int] = 20
-# BGR of the robots, in the order of robots.agents (matplotlib's tab:orange, blue, green, …)
-ROBOT_BGR: Final = ((14, 127, 255), (180, 119, 31), (44, 160, 44), (40, 39, 214), (189, 103, 148))
 HIT_BGR: Final = (0, 0, 230)
 
 
@@ -127,7 +126,9 @@ class Painter:
         return img
 
     def colour(self, i: int) -> tuple[int, int, int]:
-        return ROBOT_BGR[i % len(ROBOT_BGR)]
+        """Robot i's colour as OpenCV's BGR."""
+        r, g, b = robot_rgb(i)
+        return b, g, r
 
     def frame(self, t: int) -> np.ndarray:
         """Frame t (0 = the start): (H, W, 3) uint8 BGR."""

@@ -14,8 +14,8 @@ import pytest
 import torch
 from rerun.chunk import RrdReader
 
-from mrbench.app import expand
 from mrbench.config import compose, group_options
+from mrbench.precheck import expand
 from mrbench.runs import TrialFolder
 
 TINY = [
@@ -106,6 +106,11 @@ def test_a_killed_trial_resumes_bit_identically(tmp_path: Path) -> None:
     proc.wait()
     (folder,) = runs.glob("t/*/seed=0")
     assert TrialFolder(folder).meta()["status"] == "running"  # killed mid-run
+    listed = subprocess.run(
+        [sys.executable, "-m", "mrbench.cli", "ls", str(runs)], capture_output=True, text=True
+    )
+    step = TrialFolder(folder).resume_step()
+    assert step >= 50 and f"interrupted (resumes at step {step:,})" in listed.stdout
     resumed = mrbench(tmp_path, *args, runs=runs)
     assert resumed.returncode == 0, resumed.stderr[-2000:]
     meta = TrialFolder(folder).meta()
@@ -147,7 +152,7 @@ def test_a_locked_folder_is_reported_busy_and_left_alone(tmp_path: Path) -> None
     folder = TrialFolder(trial_dir(cfg, TINY))
     with folder.lock():
         result = mrbench(tmp_path, *TINY)
-    assert result.returncode == 0
+    assert result.returncode == 3  # a trial that could not run is not a success
     assert "busy" in result.stdout
     assert {p.name for p in folder.path.iterdir()} == {".lock"}
 
@@ -191,6 +196,9 @@ def test_a_failing_trial_does_not_stop_the_sweep(tmp_path: Path) -> None:
         (["robots=equal", "curriculum=slow_first"], "unknown robot 'slow'"),
         (["-m", "seed=0,1", "agent.gamma=2"], "agent.gamma"),
         (["+experiment=paper"], "experiment: unknown option 'paper'"),
+        (["agent.replay_capacity=3"], "agent.replay_capacity=3"),  # below batch_size=4
+        (["--cfgg", "job"], "unknown option --cfgg"),
+        (["curriculum=slow_first", "curriculum.scale=-1"], "curriculum.scale=-1"),
         *([] if torch.cuda.is_available() else [(["device=cuda"], "device='cuda'")]),
     ],
 )
@@ -214,3 +222,79 @@ def test_same_seed_same_metrics_across_launchers_and_a_reused_worker(tmp_path: P
     (a,) = (tmp_path / "j" / "t").glob("*/seed=4")
     (b,) = (tmp_path / "b" / "t").glob("*/seed=4")
     assert csvs(a) == csvs(b)
+
+
+def _start_and_wait_for_a_checkpoint(tmp_path: Path, runs: Path) -> subprocess.Popen:
+    args = [*TINY[1:-1], "train.steps=400", "run.experiment=t"]
+    command = [sys.executable, "-m", "mrbench.cli", "run", *args, f"run.dir={runs}"]
+    proc = subprocess.Popen(
+        command, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not list(runs.glob("t/*/seed=0/checkpoints/ckpt-*")):
+        time.sleep(0.02)
+    return proc
+
+
+def test_sigterm_marks_the_trial_interrupted_and_ls_tells_live_from_dead(tmp_path: Path) -> None:
+    runs = tmp_path / "runs"
+    proc = _start_and_wait_for_a_checkpoint(tmp_path, runs)
+    (folder,) = runs.glob("t/*/seed=0")
+    ls = [sys.executable, "-m", "mrbench.cli", "ls", str(runs)]
+    live = subprocess.run(ls, capture_output=True, text=True).stdout
+    proc.send_signal(signal.SIGTERM)
+    assert proc.wait(timeout=60) != 0
+    assert "running" in live and "interrupted" not in live  # its lock was held
+    assert TrialFolder(folder).meta()["status"] == "interrupted"
+    dead = subprocess.run(ls, capture_output=True, text=True).stdout
+    assert f"interrupted (resumes at step {TrialFolder(folder).resume_step():,})" in dead
+
+
+def test_a_complete_trial_with_an_unreadable_meta_is_refused_not_retrained(
+    tmp_path: Path,
+) -> None:
+    assert mrbench(tmp_path, *TINY).returncode == 0
+    (folder,) = (tmp_path / "runs" / "t").glob("*/seed=0")
+    before = csvs(folder)
+    (folder / "meta.json").write_text('{"status": "compl')  # truncated
+    result = mrbench(tmp_path, *TINY)
+    assert result.returncode == 2
+    (line,) = result.stderr.strip().splitlines()
+    assert str(folder / "meta.json") in line and "cannot be read" in line
+    assert csvs(folder) == before
+    listed = subprocess.run(
+        [sys.executable, "-m", "mrbench.cli", "ls", str(tmp_path / "runs")],
+        capture_output=True,
+        text=True,
+    )
+    assert "unreadable meta.json" in listed.stdout
+
+
+def test_two_commands_never_share_hydras_output_folder(tmp_path: Path) -> None:
+    first, second = (
+        subprocess.Popen(
+            [sys.executable, "-m", "mrbench.cli", "run", *TINY, f"run.dir={tmp_path / r}"],
+            cwd=tmp_path,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+        for r in ("a", "b")
+    )
+    assert first.wait(timeout=300) == 0 and second.wait(timeout=300) == 0
+    assert len(list((tmp_path / "outputs" / "t").iterdir())) == 2
+
+
+def test_an_unusable_run_dir_is_one_line_and_nothing_is_written(tmp_path: Path) -> None:
+    result = mrbench(tmp_path, *TINY, runs=Path("/proc/nope"))
+    assert result.returncode == 2
+    (line,) = result.stderr.strip().splitlines()
+    assert line.startswith("mrbench: error: run.dir=/proc/nope")
+    assert not (tmp_path / "outputs").exists()
+
+
+def test_run_help_offers_only_pickable_options(tmp_path: Path) -> None:
+    result = subprocess.run(
+        [sys.executable, "-m", "mrbench.cli", "run", "--help"], capture_output=True, text=True
+    )
+    assert result.returncode == 0
+    assert "robots: equal, paper" in result.stdout and "_body" not in result.stdout

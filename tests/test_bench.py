@@ -99,3 +99,17 @@ def test_bf16_is_the_online_networks_update_only() -> None:
         all_bf16 = agent.target(b.next_obs, bf16=True).max(1).values
     assert agent.update() == pytest.approx(expected, rel=1e-6)
     assert not torch.equal(all_bf16, agent.target(b.next_obs).max(1).values)  # it would differ
+
+
+def test_a_trials_updates_are_counted_by_hand() -> None:
+    from mrbench.bench import floor_seconds, trial_updates
+
+    none = compose(["+experiment=curriculum", "curriculum=none"])
+    # three robots learn for 30,000 steps, each after its 500 warm-up steps
+    assert trial_updates(none) == 3 * (30_000 - 500) == 88_500
+    slow_first = compose(["+experiment=curriculum", "curriculum=slow_first"])
+    # slow: 10,000 alone − 500, frozen 6,000, then 24,000; each fast: 6,000 − 500 + 24,000
+    assert trial_updates(slow_first) == (9_500 + 24_000) + 2 * (5_500 + 24_000) == 92_500
+    peaks = {"fp32": 100.0, "bf16": 200.0}
+    assert floor_seconds(1000, 1.0, peaks, "fp32") == 10.0
+    assert abs(floor_seconds(1000, 1.0, peaks, "bf16") - 1000 * (2 / 3 / 200 + 1 / 3 / 100)) < 1e-9

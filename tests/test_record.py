@@ -40,9 +40,10 @@ def test_the_recording_verifies_and_holds_the_tree(trial: Path) -> None:
     rows = rows_per_entity(recording)
     assert rows["/world/arena/walls"] == 1  # static, once
     for agent in ("slow", "fast_1", "fast_2"):
-        assert rows[f"/world/robots/{agent}/camera"] == 40 // 5  # every 5th of 40 steps
+        # every 5th of 40 steps, and where the stage starts (step 0)
+        assert rows[f"/world/robots/{agent}/camera"] == 40 // 5 + 1
         for part in ("body", "heading", "sensors"):
-            assert rows[f"/world/robots/{agent}/{part}"] == 8
+            assert rows[f"/world/robots/{agent}/{part}"] == 40 // 5 + 1
     assert rows["/metrics/wall"] == 4  # one per 10-step window
     evals = pd.read_csv(trial / "eval.csv")
     for k in (0, 1):  # 2 evaluations, both traced (first, middle, last)
@@ -76,4 +77,24 @@ def test_view_of_a_folder_without_a_recording_is_a_clear_error(tmp_path: Path) -
         text=True,
         check=False,
     )
-    assert proc.returncode == 2 and "no recording.rrd" in proc.stderr
+    assert proc.returncode == 2 and "not a trial folder" in proc.stderr
+    # a trial folder run with run.record_every=0: said so, not "is it a trial folder?"
+    (tmp_path / "config.yaml").write_text("robots: {agents: {slow: 0.5}}\n")
+    (tmp_path / "meta.json").write_text("{}")
+    proc = subprocess.run(
+        [sys.executable, "-m", "mrbench.cli", "view", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert proc.returncode == 2 and "run.record_every=0" in proc.stderr
+
+
+def test_the_layout_opens_on_the_training_timeline_with_a_test_run_tab(trial: Path) -> None:
+    from mrbench.record import blueprint, longest_traced_run
+
+    run = longest_traced_run(trial)
+    assert run is not None and run.startswith("eval/")
+    layout = blueprint(["slow", "fast_1", "fast_2"], run)
+    assert layout.time_panel.timeline == "step"  # where the robots, cameras and plots are
+    assert type(layout.root_container).__name__ == "Tabs"

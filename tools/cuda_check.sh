@@ -5,10 +5,12 @@
 #   echo /.whl/ >> .git/info/exclude
 #   python3 -m pip download --only-binary=:all: --python-version 3.12 --implementation cp \
 #     --platform manylinux_2_17_x86_64 --platform manylinux2014_x86_64 -d .whl \
-#     pybullet hydra-core hydra-joblib-launcher omegaconf pettingzoo gymnasium rerun-sdk
+#     pybullet hydra-core hydra-joblib-launcher omegaconf pettingzoo gymnasium rerun-sdk==0.46.1 \
+#     opencv-python-headless pyyaml scipy
 # then call run with carry [".whl"] and command `bash tools/cuda_check.sh`.
 # What it checks: the learners' tests on the GPU's torch, then `mrbench bench device=cuda`
-# (updates one by one and together, greedy forwards, a short trial) into $OUT.
+# (updates one by one and together, greedy forwards, a short trial) into $OUT, in fp32 (what
+# agent.precision=auto takes on CUDA until bf16 learning is measured there) and in bf16.
 set -euo pipefail
 if [ -d .whl ]; then
     python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site .whl/*.whl
@@ -22,3 +24,5 @@ python3 -m pytest -q -p no:cacheprovider tests/test_group.py tests/test_dqn.py 2
 python3 -m mrbench.cli bench device=cuda --steps 60 --json "$OUT/bench_cuda.json" | tee "$OUT/bench_cuda.txt"
 python3 -m mrbench.cli bench device=cuda agent.update_together=false --steps 60 \
     --json "$OUT/bench_cuda_apart.json" | tee "$OUT/bench_cuda_apart.txt"
+python3 -m mrbench.cli bench device=cuda agent.precision=bf16 --steps 60 \
+    --json "$OUT/bench_cuda_bf16.json" | tee "$OUT/bench_cuda_bf16.txt"

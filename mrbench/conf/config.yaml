@@ -40,9 +40,9 @@ hydra:
   job:
     chdir: false
   run:
-    dir: outputs/${run.experiment}/${now:%Y-%m-%d_%H-%M-%S}
+    dir: outputs/${run.experiment}/${now:%Y-%m-%d_%H-%M-%S}_${pid:}   # one folder per command
   sweep:
-    dir: outputs/multirun/${run.experiment}/${now:%Y-%m-%d_%H-%M-%S}
+    dir: outputs/multirun/${run.experiment}/${now:%Y-%m-%d_%H-%M-%S}_${pid:}
     subdir: ${hydra.job.num}
   callbacks:
     summary:
@@ -52,3 +52,16 @@ hydra:
     header: |
       mrbench run: train and evaluate trials (one seed of one condition each) into runs/.
       The paper: `mrbench run +experiment=curriculum`; a quick look: `+experiment=smoke`.
+    template: |
+      ${hydra.help.header}
+      == Configuration groups ==
+      Compose your configuration from those groups (group=option)
+
+      ${mrbench_groups:}
+
+      == Config ==
+      Override anything in the config (foo.bar=value)
+
+      $CONFIG
+
+      ${hydra.help.footer}

@@ -13,6 +13,7 @@ import torch.nn.functional as F
 from mrbench.learn.network import QNetwork
 from mrbench.learn.optim import RMSpropGraves
 from mrbench.learn.replay import ReplayMemory
+from mrbench.machine import choose_precision, cpu_info
 
 
 class Mode(StrEnum):
@@ -39,9 +40,13 @@ class DQNAgent:
     ) -> None:
         self.cfg, self.n_actions, self.rng = cfg, n_actions, rng
         self.device = torch.device(device)
-        # agent.precision=bf16: the update's forward and backward of the online network in
-        # bf16; acting and TD targets stay fp32 (bf16 there was measured to learn worse)
-        self.bf16 = str(cfg.precision) == "bf16"
+        # bf16 (agent.precision=bf16, or auto on a CPU with native bf16): the update's forward
+        # and backward of the online network in bf16; acting and TD targets stay fp32 (bf16
+        # there was measured to learn worse)
+        self.precision, self.precision_reason = choose_precision(
+            str(cfg.precision), self.device.type, cpu_info()
+        )
+        self.bf16 = self.precision == "bf16"
         self.q = QNetwork(obs_shape, n_actions, cfg.network).to(self.device)
         self.target = copy.deepcopy(self.q).requires_grad_(False)
         self.optimizer = RMSpropGraves(self.q.parameters(), **cfg.optimizer)

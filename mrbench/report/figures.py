@@ -19,7 +19,8 @@ import pandas as pd
 from matplotlib.patches import Circle
 from omegaconf import OmegaConf
 
-from mrbench.draw import ROBOT_COLOURS, draw_corridor
+from mrbench.palette import ROBOT_COLOURS
+from mrbench.picture import draw_corridor
 from mrbench.report.aggregate import Condition, Experiment, TrialData
 from mrbench.report.stats import mean_band
 from mrbench.sim.arena import Arena

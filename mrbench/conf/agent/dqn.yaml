@@ -11,7 +11,11 @@ replay_capacity: 100000   # §4.1
 # All-bf16 (acting and targets too) learned worse: 75 (0), 82 (0), 362 (7); bf16 update
 # and TD targets (acting fp32), 12.9 → 10.7 ms per update, too: 153 (2), 119 (1), 287 (3).
 # Curves: reports/dev/precision_slow_alone.png. fp32: the exact reference.
-precision: bf16
+# auto (default): bf16 only where the CPU runs it natively (AVX-512 BF16 or AMX); elsewhere
+# it is emulated and slower than fp32 (73.5 against 27.8 ms per update on a Xeon without
+# them, 304 against 42 ms on an AVX2-only EPYC: reports/dev/bench_avx2_fp32.json), so fp32.
+# The choice and its reason go into each trial's meta.json (mrbench/machine.py).
+precision: auto
 update_together: auto     # one batched update of all learning robots (mrbench/learn/group.py): auto = on CUDA
 warmup: 500               # §4.1: a robot's first learning steps only collect experience
 epsilon:                  # §4.1: linear, per robot, counted from the step it starts learning

@@ -1,0 +1,118 @@
+"""Before Hydra starts: every trial a `mrbench run` command would launch, composed and
+checked, so bad input is one line and exit code 2 before anything is written under runs/.
+
+The command line is read by Hydra's own argument parser and its sweeps are expanded by
+Hydra's own basic sweeper (`BasicSweeper.split_arguments`), so the check sees the jobs
+Hydra will launch. Light on purpose: no torch, no simulator, no recorder.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import tempfile
+from pathlib import Path
+from typing import NamedTuple
+
+from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
+from hydra._internal.utils import get_args_parser
+from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.types import RunMode
+
+from mrbench.config import compose
+from mrbench.errors import ConfigError
+from mrbench.runs import MetaError, TrialFolder, trial_dir
+
+
+class Args(NamedTuple):
+    """A `mrbench run` command line as Hydra's own argument parser reads it."""
+
+    overrides: list[str]
+    multirun: bool
+    runs: bool  # False for --help, --cfg, --info, …: nothing is trained
+
+
+def split_args(args: list[str]) -> Args:
+    """Parse with Hydra's parser (`hydra._internal.utils.get_args_parser`, what `@hydra.main`
+    uses); an unknown flag is a ConfigError naming it, not a misread override."""
+    parser = get_args_parser()
+    parser.exit_on_error = False
+    try:
+        ns, unknown = parser.parse_known_intermixed_args(args)
+    except argparse.ArgumentError as err:
+        raise ConfigError(f"{err}; see `mrbench run --help`") from None
+    if unknown:
+        raise ConfigError(
+            f"unknown option {unknown[0]}; Hydra's flags: {', '.join(_flags(parser))}"
+        )
+    quiet = ns.help or ns.hydra_help or ns.cfg or ns.info or ns.shell_completion
+    return Args(list(ns.overrides), bool(ns.multirun), not quiet)
+
+
+def _flags(parser: argparse.ArgumentParser) -> list[str]:
+    return [max(a.option_strings, key=len) for a in parser._actions if a.option_strings]
+
+
+def expand(overrides: list[str], multirun: bool) -> list[list[str]]:
+    """The override list of each job Hydra's basic sweeper would launch."""
+    parser = OverridesParser.create()
+    try:
+        parsed = parser.parse_overrides(overrides)
+    except Exception as err:  # hydra's parser raises its own exception types
+        raise ConfigError(str(err).splitlines()[0]) from None
+    first = [
+        f"{o.get_key_element()}={next(iter(o.sweep_string_iterator()))}"
+        if o.is_sweep_override()
+        else o.input_line
+        for o in parsed
+    ]
+    head = compose(first, hydra=True)
+    multirun = multirun or head.hydra.mode == RunMode.MULTIRUN
+    if not multirun:
+        if any(o.is_sweep_override() for o in parsed):
+            raise ConfigError(f"a sweep ({', '.join(overrides)}) needs -m (--multirun)")
+        return [overrides]
+    params = head.hydra.sweeper.params or {}
+    items = [f"{k}={v}" for k, v in params.items()] + overrides  # as BasicSweeper joins them
+    (jobs,) = BasicSweeper.split_arguments(parser.parse_overrides(items), None)
+    return [list(job) for job in jobs]
+
+
+def check_args(args: list[str]) -> int:
+    """Compose and check every trial; raise ConfigError (or ConfigMismatch) on the first bad one."""
+    overrides, multirun, runs = split_args(args)
+    if not runs:
+        return 0
+    jobs = expand(overrides, multirun)
+    for job in jobs:
+        cfg = compose(job)
+        folder = TrialFolder(trial_dir(cfg, task_overrides(job)))
+        check_writable(Path(cfg.run.dir))
+        if not cfg.run.fresh:
+            folder.check_config(cfg)
+            try:
+                folder.meta()
+            except MetaError as err:
+                raise ConfigError(str(err)) from None
+    return len(jobs)
+
+
+def check_writable(path: Path) -> None:
+    """`run.dir` must be a folder this process can create entries in; proven by making and
+    removing an empty temporary folder in its nearest existing ancestor (nothing is left)."""
+    ancestor = path.absolute()
+    while not ancestor.exists():
+        ancestor = ancestor.parent
+    why = None if ancestor.is_dir() else f"{ancestor} is not a folder"
+    if why is None:
+        try:
+            os.rmdir(tempfile.mkdtemp(dir=ancestor, prefix=".mrbench-check-"))
+        except OSError as err:
+            why = f"{ancestor}: {err.strerror or err}"
+    if why:
+        raise ConfigError(f"run.dir={path}: cannot write trials there ({why}); a writable folder")
+
+
+def task_overrides(overrides: list[str]) -> list[str]:
+    """The overrides that name a trial (Hydra's own settings do not)."""
+    return [o for o in overrides if not o.lstrip("+~").startswith("hydra")]

@@ -1,0 +1,28 @@
+"""The committed paper trials (results/) rebuild the committed report byte for byte."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from tests.test_archive import files
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+@pytest.mark.skipif(not (ROOT / "results" / "curriculum").is_dir(), reason="nothing archived")
+def test_the_committed_report_is_rebuilt_from_the_archive(tmp_path: Path) -> None:
+    command = [sys.executable, "-m", "mrbench.cli", "report", str(ROOT / "results")]
+    done = subprocess.run(
+        [*command, "--out", str(tmp_path)], capture_output=True, text=True, check=False
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert files(tmp_path / "curriculum") == files(ROOT / "reports" / "curriculum")
+
+
+def test_the_archive_holds_no_checkpoint_or_recording() -> None:
+    found = [p for p in (ROOT / "results").rglob("*") if p.suffix in (".pt", ".rrd")]
+    assert not found

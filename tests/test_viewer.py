@@ -1,0 +1,77 @@
+"""What a user sees in the viewer (slow): the native viewer's first frame rendered under
+Xvfb (Debian's xvfb and mesa-vulkan-drivers, WGPU_BACKEND=vulkan), and the printed web
+viewer URL answering on loopback."""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+import urllib.request
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mrbench.palette import robot_rgb
+from mrbench.record import RECORDING, longest_traced_run, rerun_command, save_blueprint
+
+pytestmark = pytest.mark.slow
+
+
+def _trial(runs: Path) -> Path:
+    (folder,) = runs.glob("t/*curriculum=none*/seed=0")
+    return folder
+
+
+@pytest.mark.skipif(shutil.which("xvfb-run") is None, reason="needs Debian's xvfb")
+def test_the_layouts_first_frame_draws_the_robots_and_their_cameras(
+    tiny_runs: Path, tmp_path: Path
+) -> None:
+    import cv2
+
+    folder = _trial(tiny_runs)
+    layout = save_blueprint(tmp_path / "layout.rbl", ["slow", "fast_1", "fast_2"])
+    assert longest_traced_run(folder) is not None
+    shot = tmp_path / "shot.png"
+    command = ["xvfb-run", "-a", "-s", "-screen 0 1400x900x24", rerun_command()]
+    command += [str(folder / RECORDING), str(layout), "--window-size", "1400x900"]
+    command += ["--screenshot-to", str(shot)]
+    env = os.environ | {"WGPU_BACKEND": "vulkan"}
+    done = subprocess.run(command, env=env, capture_output=True, text=True, timeout=240)
+    assert done.returncode == 0 and shot.is_file(), done.stderr[-2000:]
+    image = cv2.imread(str(shot))[..., ::-1].astype(int)  # RGB
+    width = image.shape[1]
+    arena, side = image[:, : int(width * 0.66)], image[:, int(width * 0.66) :]
+    for i in range(3):  # every robot's body is drawn in the arena view
+        close = np.abs(arena - np.array(robot_rgb(i))).max(axis=2) < 30
+        assert close.sum() > 50, f"robot {i} not drawn"
+    # the camera views show images: road pixels (255) fill part of the side column
+    white = (side.min(axis=2) > 245).sum()
+    assert white > 0.02 * side.shape[0] * side.shape[1]
+
+
+def test_view_web_prints_one_url_that_serves_the_viewer_on_loopback(tiny_runs: Path) -> None:
+    folder = _trial(tiny_runs)
+    command = [sys.executable, "-m", "mrbench.cli", "view", str(folder), "--web"]
+    command += ["--port", "9886", "--web-port", "9096"]
+    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        line = proc.stderr.readline()
+        (url,) = re.findall(r"http://\S+", line)
+        assert "?url=rerun%2Bhttp%3A%2F%2Flocalhost%3A9886%2Fproxy" in url
+        deadline, page = time.monotonic() + 90, ""
+        while time.monotonic() < deadline and not page:
+            try:
+                page = urllib.request.urlopen(url, timeout=5).read().decode()
+            except OSError:
+                time.sleep(1)
+        assert "<html" in page.lower()
+        listening = subprocess.run(["ss", "-ltn"], capture_output=True, text=True).stdout
+        assert "127.0.0.1:9096" in listening and "0.0.0.0:9096" not in listening
+    finally:
+        proc.terminate()
+        proc.wait(timeout=30)
