@@ -222,19 +222,18 @@ def blueprint(agents: list[str], test_run: str | None = None) -> rrb.Blueprint:
     """Two tabs: training (top-down arena, one view per camera, the metrics) on the `step`
     timeline, where the viewer opens, so every view has data at the first look; and, if
     given, one traced test run (`eval/<k>/run_<j>`) the same way on the `eval` timeline."""
+    cam_paths = [f"world/robots/{a}/camera" for a in agents]
     cameras = [
-        rrb.Spatial2DView(origin=f"world/robots/{a}/camera", name=f"{a} camera") for a in agents
+        rrb.Spatial2DView(origin=c, name=f"{a} camera")
+        for a, c in zip(agents, cam_paths, strict=True)
     ]
     training = rrb.Horizontal(
         rrb.Spatial2DView(
             origin="world",
             name="arena (top-down)",
-            contents=[
-                "world/arena/**",
-                "world/robots/*/body",
-                "world/robots/*/heading",
-                "world/robots/*/sensors",
-            ],
+            # rerun's entity filters take `/**` at the end only (no `*` inside a path):
+            # every robot, then its camera image left out (it has its own view)
+            contents=["world/arena/**", "world/robots/**", *[f"- {c}" for c in cam_paths]],
         ),
         rrb.Vertical(*cameras, rrb.TimeSeriesView(origin="metrics", name="collisions per window")),
         column_shares=[2, 1],
@@ -250,9 +249,8 @@ def blueprint(agents: list[str], test_run: str | None = None) -> rrb.Blueprint:
                     name=f"{test_run} (top-down)",
                     contents=[
                         "world/arena/**",
-                        f"{robots}/*/body",
-                        f"{robots}/*/heading",
-                        f"{robots}/*/sensors",
+                        f"{robots}/**",
+                        *[f"- {robots}/{a}/camera" for a in agents],
                         f"{test_run}/trajectories",
                     ],
                 ),
