@@ -210,7 +210,7 @@ def group_options(group: str) -> list[str]:
 
 def groups_help() -> str:
     """`mrbench run --help`'s groups, one line each, without the `_` parts Hydra lists."""
-    groups = sorted(p.name for p in CONF_DIR.iterdir() if p.is_dir())
+    groups = sorted(p.name for p in CONF_DIR.iterdir() if p.is_dir() and p.name != "report")
     return "\n".join(f"{g}: {', '.join(group_options(g))}" for g in groups)
 
 

@@ -22,16 +22,15 @@ from omegaconf import OmegaConf
 from mrbench.palette import ROBOT_COLOURS
 from mrbench.picture import draw_corridor
 from mrbench.report.aggregate import Condition, Experiment, TrialData
+from mrbench.report.settings import settings
 from mrbench.report.stats import mean_band
 from mrbench.sim.arena import Arena
 
 plt.rcParams["svg.hashsalt"] = "mrbench"  # the same runs give the same files
-LABELS = {"none": "without curriculum", "slow_first": "with curriculum"}
-COLOURS = {"none": "tab:blue", "slow_first": "tab:red"}
 
 
 def label(condition: Condition) -> str:
-    return LABELS.get(condition.curriculum, condition.name)
+    return settings().labels.get(condition.curriculum, condition.name)
 
 
 def _save(fig: plt.Figure, out: Path, stem: str, svg: bool = True) -> list[Path]:
@@ -142,7 +141,7 @@ def fig9(exp: Experiment, out: Path) -> pd.DataFrame:
     ):
         for cond in exp.conditions.values():
             rows = table[table["condition"] == label(cond)]
-            colour = COLOURS.get(cond.curriculum)
+            colour = settings().colours.get(cond.curriculum)
             for robots, style in (("all robots", "-"), ("slow alone (stage 1)", ":o")):
                 part = rows[rows["robots"] == robots]
                 if part.empty or (robots != "all robots" and axis == "multi_step"):
@@ -172,7 +171,7 @@ def overtakes(exp: Experiment, out: Path) -> pd.DataFrame:
         band = _eval_band(cond, "overtakes", solo=False)
         if band.empty:
             continue
-        colour = COLOURS.get(cond.curriculum)
+        colour = settings().colours.get(cond.curriculum)
         ax.plot(band["multi_step"], band["overtakes_mean"], color=colour, label=label(cond))
         ax.fill_between(
             band["multi_step"],

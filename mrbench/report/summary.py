@@ -11,10 +11,8 @@ import pandas as pd
 
 from mrbench.report import figures, stages
 from mrbench.report.aggregate import Condition, Experiment
+from mrbench.report.settings import settings
 from mrbench.report.stats import first_reaching, iqm, prob_improvement
-
-TARGET_STEPS: Final[int] = 400  # "steps to reach a mean test-run length of 400"
-FINAL_EVALS: Final[int] = 3  # the final score of a trial: its last 3 evaluations' mean
 
 # SPEC §2: our defaults where the paper is silent, as config keys.
 ASSUMPTIONS: Final = [
@@ -73,7 +71,7 @@ def final_scores(cond: Condition) -> np.ndarray:
     scores = []
     for t in cond.trials:
         df = figures.eval_means(t)
-        scores.append(df[~df["solo"]]["steps"].iloc[-FINAL_EVALS:].mean())
+        scores.append(df[~df["solo"]]["steps"].iloc[-settings().final_evals :].mean())
     return np.array(scores)
 
 
@@ -83,7 +81,7 @@ def learning_area(cond: Condition) -> np.ndarray:
 
 
 def steps_to_target(cond: Condition) -> dict[str, float]:
-    """Steps until the mean curve (over seeds) first reaches TARGET_STEPS, both ways."""
+    """Steps until the mean curve (over seeds) first reaches the target, both ways."""
     df = pd.concat([figures.eval_means(t).assign(seed=t.seed) for t in cond.trials])
     df = (
         df[~df["solo"]]
@@ -95,7 +93,7 @@ def steps_to_target(cond: Condition) -> dict[str, float]:
         )
     )
     return {
-        axis: first_reaching(df[axis], df["steps"], TARGET_STEPS)
+        axis: first_reaching(df[axis], df["steps"], settings().target_steps)
         for axis in ("multi_step", "env_step")
     }
 
@@ -130,20 +128,21 @@ def verdict_walls_first(table: pd.DataFrame) -> tuple[str, str]:
 def verdict_overtakes(table: pd.DataFrame) -> tuple[str, str]:
     if table.empty:
         return "inconclusive", "no evaluation with all robots"
-    late = []
+    late, n_late = [], settings().late
     for _, rows in table.groupby("condition"):
-        part = rows.iloc[-max(1, len(rows) // 3) :]
+        part = rows.iloc[-n_late(len(rows)) :]
         late.append(
             f"{rows['condition'].iloc[0]}: {part['overtakes_mean'].mean():.2f} per test run "
             f"(lower band {part['overtakes_low'].mean():.2f})"
         )
     lows = table.groupby("condition").apply(
-        lambda r: r.iloc[-max(1, len(r) // 3) :]["overtakes_low"].mean()
+        lambda r: r.iloc[-n_late(len(r)) :]["overtakes_low"].mean()
     )
     means = table.groupby("condition").apply(
-        lambda r: r.iloc[-max(1, len(r) // 3) :]["overtakes_mean"].mean()
+        lambda r: r.iloc[-n_late(len(r)) :]["overtakes_mean"].mean()
     )
-    numbers = "late evaluations (last third): " + "; ".join(late)
+    part = "third" if settings().late_part == 3 else f"1/{settings().late_part}"
+    numbers = f"late evaluations (last {part}): " + "; ".join(late)
     if (lows > 0).any():
         return "reproduced", numbers
     if (means == 0).all():
@@ -160,7 +159,7 @@ def verdict_curriculum(with_c: Condition | None, without: Condition | None) -> t
         f"(Mann–Whitney p = {comp.p_value:.3f}, n = {comp.n_x} vs {comp.n_y}) "
         "on the mean test-run steps over all three-robot evaluations"
     )
-    if np.isnan(comp.p_value) or comp.p_value >= 0.05:
+    if np.isnan(comp.p_value) or comp.p_value >= settings().alpha:
         return "inconclusive", numbers
     return ("reproduced" if comp.probability > 0.5 else "not reproduced"), numbers
 
@@ -183,13 +182,13 @@ def write(
             f"- `{cond.name}` ({figures.label(cond)}): {len(cond.trials)} complete, "
             f"seeds {', '.join(map(str, cond.seeds))}"
         )
-    if exp.name == "curriculum":
+    if exp.name == settings().paper_experiment:
         for cond in exp.conditions.values():
-            missing = sorted(set(range(10)) - set(cond.seeds))
+            missing = sorted(set(range(settings().paper_seeds)) - set(cond.seeds))
             if missing:
                 lines.append(
                     f"- `{cond.name}`: missing seeds {', '.join(map(str, missing))} "
-                    "of the paper's 0–9"
+                    f"of the paper's 0–{settings().paper_seeds - 1}"
                 )
     for trial, why in exp.excluded:
         lines.append(f"- excluded `{trial}`: {why}")
@@ -219,11 +218,14 @@ def write(
             f"{flag[cpu.get('amx_bf16')]} | {_get(t.config, 'agent.precision')} | "
             f"{t.meta.get('device', '?')} | {str((t.meta.get('git') or {}).get('commit'))[:7]} |"
         )
+    lines += ["", "## Report settings (conf/report/paper.yaml)", ""]
+    lines += [f"- `{k}`: {v}" for k, v in vars(settings()).items()]
     lines += [
         "",
         "## Statistics",
         "",
-        f"Final score of a trial: mean test-run steps over its last {FINAL_EVALS} evaluations with "
+        f"Final score of a trial: mean test-run steps over its last {settings().final_evals} "
+        "evaluations with "
         "all robots. IQM with a 95 % bootstrap interval over seeds (scipy.stats).",
         "",
     ]
@@ -231,7 +233,8 @@ def write(
         reach = steps_to_target(cond)
         lines.append(
             f"- {figures.label(cond)}: IQM of final scores {iqm(final_scores(cond))}; "
-            f"mean curve reaches {TARGET_STEPS} steps at {_fmt_steps(reach['multi_step'])} "
+            f"mean curve reaches {settings().target_steps:g} steps at "
+            f"{_fmt_steps(reach['multi_step'])} "
             f"three-robot steps, {_fmt_steps(reach['env_step'])} environment steps"
         )
     with_c, without = by_curriculum.get("slow_first"), by_curriculum.get("none")
