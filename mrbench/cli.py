@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+import signal
 import sys
 from pathlib import Path
 from typing import Annotated
@@ -115,6 +117,10 @@ def archive_trials(
         typer.echo(f"{name}: {what}")
 
 
+def _interrupted(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt
+
+
 @app.command()
 def view(
     run_dir: Annotated[
@@ -191,9 +197,14 @@ def view(
         )
         log = Path(tmp) / "rerun.log"
         with open(log, "w") as out:
+            # its own process group: rerun's Python launcher starts the viewer as a child
+            viewer = subprocess.Popen(command, stdout=out, stderr=out, start_new_session=True)
+            signal.signal(signal.SIGTERM, _interrupted)  # stopped either way: the viewer too
             try:
-                code = subprocess.run(command, stdout=out, stderr=out).returncode
+                code = viewer.wait()
             except KeyboardInterrupt:
+                os.killpg(viewer.pid, signal.SIGTERM)
+                viewer.wait(timeout=30)
                 return
         if code:
             tail = log.read_text().strip().splitlines()[-1:] or ["(no output)"]

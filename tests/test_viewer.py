@@ -75,3 +75,7 @@ def test_view_web_prints_one_url_that_serves_the_viewer_on_loopback(tiny_runs: P
     finally:
         proc.terminate()
         proc.wait(timeout=30)
+    # stopping mrbench stops rerun's servers too
+    time.sleep(1)
+    listening = subprocess.run(["ss", "-ltn"], capture_output=True, text=True).stdout
+    assert ":9096" not in listening and ":9886" not in listening
