@@ -22,10 +22,10 @@ import torch
 from torch.utils.flop_counter import FlopCounterMode
 
 from mrbench.config import CAMERA_BACKENDS, compose
+from mrbench.curriculum import stages
 from mrbench.env import MultiRobotEnv
 from mrbench.evaluate import Evaluator
 from mrbench.heap import keep_freed_memory
-from mrbench.learn.curriculum import stages
 from mrbench.learn.dqn import DQNAgent, Mode
 from mrbench.learn.group import LearnerGroup, update_all
 from mrbench.machine import choose_precision, cpu_info

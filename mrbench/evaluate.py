@@ -15,7 +15,7 @@ import numpy as np
 
 from mrbench.env import MultiRobotEnv, step_all
 from mrbench.learn.dqn import DQNAgent
-from mrbench.metrics import Overtakes
+from mrbench.metrics import Overtakes, speeds_of
 
 EVAL_ENTROPY: Final[int] = 0x5EED_E7A1  # root of every evaluation generator
 
@@ -64,8 +64,7 @@ class Evaluator:
     def __init__(self, cfg: Any, present: tuple[str, ...] | list[str], runs: int) -> None:
         self.present = list(present)
         self.envs = [MultiRobotEnv(cfg, mode="test", agents=self.present) for _ in range(runs)]
-        speeds = {a: float(cfg.robots.agents[a]) for a in self.present}
-        self.speeds = speeds
+        self.speeds = speeds_of(cfg.robots, self.present)
         self.length = self.envs[0].arena.length
 
     def close(self) -> None:

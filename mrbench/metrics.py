@@ -8,6 +8,11 @@ from typing import Any
 import numpy as np
 
 
+def speeds_of(robots: Any, present: list[str] | tuple[str, ...]) -> dict[str, float]:
+    """Each present robot's speed factor (`robots.agents`), as overtakes compare them."""
+    return {a: float(robots.agents[a]) for a in present}
+
+
 class Overtakes:
     """Counts how often a fast robot's unwrapped arc length passes a slow robot's.
 

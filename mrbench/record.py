@@ -24,6 +24,7 @@ from omegaconf import DictConfig
 
 from mrbench.palette import robot_rgb
 from mrbench.sim.arena import Arena, Box
+from mrbench.sim.kinematics import sensor_angles
 
 APP_ID: Final = "mrbench"
 RECORDING: Final = "recording.rrd"
@@ -51,9 +52,7 @@ class Recorder:
         self.agents = list(cfg.robots.agents)
         self.arena = Arena.from_config(cfg.arena)
         self.radius = float(cfg.robots.diameter) / 2
-        self.angles = np.arange(int(cfg.robots.sensors.count)) * (
-            2 * math.pi / int(cfg.robots.sensors.count)
-        )
+        self.angles = sensor_angles(int(cfg.robots.sensors.count))
         self.recording_id = recording_id
         self.stream: rr.RecordingStream | None = None
 

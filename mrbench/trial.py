@@ -17,13 +17,13 @@ import pandas as pd
 import torch
 from omegaconf import DictConfig, OmegaConf
 
+from mrbench.curriculum import Stage, stages
 from mrbench.env import MultiRobotEnv
 from mrbench.evaluate import Evaluator, Trace
 from mrbench.heap import keep_freed_memory
-from mrbench.learn.curriculum import Stage, stages
 from mrbench.learn.dqn import DQNAgent, Mode
 from mrbench.learn.group import LearnerGroup, update_all
-from mrbench.metrics import Overtakes, Window
+from mrbench.metrics import Overtakes, Window, speeds_of
 
 
 @dataclass
@@ -158,8 +158,7 @@ def _run_stage(trial: Trial, hook: Hook, resume: dict[str, Any] | None) -> None:
     full = set(stage.present) == set(cfg.robots.agents)
     modes = {a: Mode.LEARNING if a in stage.learning else Mode.FROZEN for a in stage.present}
     trial.env = MultiRobotEnv(cfg, mode="train", agents=stage.present, rng=trial.env_rng)
-    speeds = {a: float(cfg.robots.agents[a]) for a in stage.present}
-    trial.overtakes = Overtakes(speeds, trial.env.arena.length)
+    trial.overtakes = Overtakes(speeds_of(cfg.robots, stage.present), trial.env.arena.length)
     evaluator = Evaluator(cfg, stage.present, int(cfg.train.eval_runs))
     if resume is None:
         trial.obs, trial.infos = trial.env.reset()

@@ -1,1 +1,1 @@
-"""Learning: the DQN of each robot, its replay memory, optimizer and the curriculum."""
+"""Learning: the DQN of each robot, its network, replay memory and optimizer."""

@@ -33,6 +33,10 @@ def label(condition: Condition) -> str:
     return settings().labels.get(condition.curriculum, condition.name)
 
 
+def _seeds(n: int) -> str:
+    return f"{n} seed{'' if n == 1 else 's'}"
+
+
 def _save(fig: plt.Figure, out: Path, stem: str, svg: bool = True) -> list[Path]:
     out.mkdir(parents=True, exist_ok=True)
     paths = [out / f"{stem}.png"]
@@ -84,7 +88,7 @@ def fig6(exp: Experiment, cond: Condition, out: Path) -> pd.DataFrame:
     ax.set(
         xlabel="training steps (three robots)",
         ylabel=f"collisions per {window} steps",
-        title=f"{exp.name}: Fig. 6, {label(cond)}, mean of {wall.shape[1]} seeds (95 % band)",
+        title=f"{exp.name}: Fig. 6, {label(cond)}, mean of {_seeds(wall.shape[1])} (95 % band)",
     )
     ax.legend()
     ax.grid(alpha=0.3)
@@ -156,7 +160,7 @@ def fig9(exp: Experiment, out: Path) -> pd.DataFrame:
         ax.legend(fontsize=8)
     max_steps = int(exp.trials[0].config["test"]["max_steps"])
     axes[0].set(ylabel=f"mean test-run steps (≤ {max_steps})", ylim=(0, max_steps * 1.05))
-    seeds = ", ".join(f"{len(c.trials)} seeds {label(c)}" for c in exp.conditions.values())
+    seeds = ", ".join(f"{_seeds(len(c.trials))} {label(c)}" for c in exp.conditions.values())
     fig.suptitle(f"{exp.name}: Fig. 9, learning performance ({seeds}; 95 % bands)")
     _save(fig, out, "fig9_curriculum")
     table.to_csv(out / "fig9_curriculum.csv", index=False)

@@ -21,10 +21,12 @@ from mrbench.report.stats import mean_band
 
 
 def _band(values: list[float]) -> str:
-    """`mean [low, high]` over seeds."""
+    """`mean [low, high]` over seeds (the value alone for one seed)."""
     x = np.array([v for v in values if not np.isnan(v)], dtype=float)
     if x.size == 0:
         return "–"
+    if x.size == 1:
+        return f"{x[0]:.1f}"  # one seed: no interval
     mean, low, high = (float(v[0]) for v in mean_band(x[:, None]))
     return f"{mean:.1f} [{low:.1f}, {high:.1f}]"
 

@@ -276,7 +276,8 @@ def _stage_section(exp: Experiment) -> list[str]:
         "",
         "## The curriculum, stage by stage",
         "",
-        "Mean over seeds of each seed's value, 95 % bootstrap interval over seeds, n seeds.",
+        "Mean over seeds of each seed's value, 95 % bootstrap interval over seeds (none for "
+        "one seed), n seeds.",
         "",
         "### Test runs per stage: length, and which robot ended them and how",
         "",

@@ -50,3 +50,9 @@ def apply(poses: np.ndarray, moves: np.ndarray) -> np.ndarray:
 def wrap_angle(angle: np.ndarray) -> np.ndarray:
     """Angles into [-π, π)."""
     return (np.asarray(angle) + np.pi) % (2 * np.pi) - np.pi
+
+
+def sensor_angles(count: int) -> np.ndarray:
+    """The distance sensors' directions from the heading, counter-clockwise, evenly spaced.
+    (count,) float64 rad."""
+    return np.arange(count) * (2 * np.pi / count)

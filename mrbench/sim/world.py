@@ -47,7 +47,7 @@ class World:
         self.noise = (float(robots.noise.translation), float(robots.noise.rotation_deg))
         self.sensor_range = float(robots.sensors.range)
         count = int(robots.sensors.count)
-        self.sensor_angles = np.arange(count) * (2 * math.pi / count)  # from the heading, CCW
+        self.sensor_angles = kinematics.sensor_angles(count)  # from the heading, CCW
         self.backup = float(robots.restart.backup)
         self.rotate = math.radians(robots.restart.rotate_deg)
         self.poses = np.zeros((len(self.agents), 3))  # (N, 3) x, y, yaw
