@@ -25,6 +25,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from mrbench import trial as trial_lib
 from mrbench.config import CONF_DIR, ConfigError, validate
+from mrbench.machine import choose_precision, cpu_info
 from mrbench.precheck import task_overrides
 from mrbench.progress import Progress, append_result
 from mrbench.record import Recorder
@@ -65,6 +66,7 @@ class StoreHook(trial_lib.Hook):
             self.recorder.on_window(trial.env_step, row)
 
     def on_eval(self, trial: trial_lib.Trial, rows: list, trace: Any) -> None:
+        self.progress.evaluated()
         if trace is not None:
             self.folder.write_trace(trial.evaluations - 1, trace)
             if self.recorder is not None:
@@ -102,7 +104,15 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
             folder.start_meta(cfg, total)
             name = folder.path.relative_to(cfg.run.dir).as_posix()
             progress = Progress(
-                name, total, float(cfg.run.progress_every), (state or {}).get("env_step", 0)
+                name,
+                total,
+                float(cfg.run.progress_every),
+                (state or {}).get("env_step", 0),
+                trial_lib.update_schedule(cfg),
+                trial_lib.evaluation_steps(cfg),
+                "precision {} ({})".format(
+                    *choose_precision(str(cfg.agent.precision), str(cfg.device), cpu_info())
+                ),
             )
             recorder = None
             if cfg.run.record_every:

@@ -30,7 +30,7 @@ from mrbench.learn.dqn import DQNAgent, Mode
 from mrbench.learn.group import LearnerGroup, update_all
 from mrbench.machine import choose_precision, cpu_info
 from mrbench.sim.world import images_of
-from mrbench.trial import evaluation_steps, together
+from mrbench.trial import evaluation_steps, together, update_schedule
 
 
 def _time(
@@ -268,14 +268,7 @@ def trial_seconds(c: Any, rates: dict[str, float], test_step_s: float) -> float:
 def trial_updates(c: Any) -> int:
     """DQN updates in one trial of config `c`: one per learning robot and step, after each
     robot's first `agent.warmup` learning steps."""
-    learned = dict.fromkeys(c.robots.agents, 0)
-    updates = 0
-    for stage in stages(c.curriculum, list(c.robots.agents), int(c.train.steps)):
-        for a in stage.learning:
-            warm = max(0, int(c.agent.warmup) - learned[a])
-            updates += max(0, stage.steps - warm)
-            learned[a] += stage.steps
-    return updates
+    return int(update_schedule(c)[-1])
 
 
 def floor_seconds(updates: int, gflop: float, peaks: dict[str, float], precision: str) -> float:

@@ -21,29 +21,78 @@ RESULTS: Final = "mrbench_results.jsonl"
 EXIT_CODES: Final = {"failed": 1, "refused": 2, "busy": 3, "interrupted": 130}
 
 
-class Progress:
-    """Prints `[name] steps/total, steps/s, ETA` every `every` seconds on a terminal."""
+STEP_WEIGHT: Final[float] = (
+    0.1  # an environment step's cost in updates (bench: ≈ 4.5 against ≈ 42 ms)
+)
 
-    def __init__(self, name: str, total: int, every: float, done: int = 0) -> None:
+
+class Progress:
+    """Prints `[name] steps/total, steps/s, ETA` every `every` seconds on a terminal.
+
+    The ETA is not a plain step rate: the warm-up and the solo stage are cheap, later steps
+    carry up to one update per robot. It divides the work left (updates to come, from the
+    trial's `updates` schedule, plus STEP_WEIGHT per step) by the work rate so far, and adds
+    the evaluations to come at the mean time the evaluations so far took."""
+
+    def __init__(
+        self,
+        name: str,
+        total: int,
+        every: float,
+        done: int = 0,
+        updates: Any = None,
+        evaluations: list[int] | None = None,
+        note: str = "",
+    ) -> None:
         self.name, self.total, self.every = name, total, every
         self.enabled = every > 0 and sys.stderr.isatty()
         self.start, self.start_steps = time.monotonic(), done
         self.last = self.start
         self.timing = False  # the clock starts at the first step, after the world is built
+        self.updates = updates  # (total + 1,) cumulative updates, or None: a plain rate
+        self.evaluations = sorted(evaluations or [])
+        self.eval_seconds, self.evals_timed = 0.0, 0
+        self.step_time = self.start
+        self.note = note  # printed once, before the first progress line
+
+    def evaluated(self) -> None:
+        """An evaluation just ended: the time since the last step was spent on it."""
+        now = time.monotonic()
+        if self.timing:
+            self.eval_seconds += now - self.step_time
+            self.evals_timed += 1
+
+    def _work(self, steps: int) -> float:
+        done = float(self.updates[steps]) if self.updates is not None else 0.0
+        return done + STEP_WEIGHT * steps if self.updates is not None else float(steps)
+
+    def eta(self, steps: int, now: float) -> float:
+        """Seconds left: the work to come at the rate so far, and the evaluations to come."""
+        busy = max(now - self.start - self.eval_seconds, 1e-9)
+        rate = (self._work(steps) - self._work(self.start_steps)) / busy
+        if rate <= 0:
+            return float("inf")
+        left = (self._work(self.total) - self._work(steps)) / rate
+        if self.evals_timed:
+            to_come = sum(1 for s in self.evaluations if s > steps)
+            left += to_come * self.eval_seconds / self.evals_timed
+        return left
 
     def update(self, steps: int) -> None:
         if not self.enabled:
             return
-        now = time.monotonic()
+        now = self.step_time = time.monotonic()
         if not self.timing:
             self.start = self.last = now
             self.start_steps, self.timing = steps, True
+            if self.note:
+                print(f"[{self.name}] {self.note}", file=sys.stderr, flush=True)
             return
         if now - self.last < self.every and steps < self.total:
             return
         self.last = now
         rate = (steps - self.start_steps) / max(now - self.start, 1e-9)
-        eta = (self.total - steps) / rate if rate > 0 else float("inf")
+        eta = self.eta(steps, now)
         print(
             f"[{self.name}] {steps:,}/{self.total:,} steps ({100 * steps / self.total:.0f}%) "
             f"{rate:.1f} steps/s ETA {_duration(eta)}",

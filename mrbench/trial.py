@@ -261,6 +261,22 @@ def _evaluate(trial: Trial, evaluator: Evaluator, hook: Hook) -> None:
     hook.on_eval(trial, rows, trace)
 
 
+def update_schedule(cfg: DictConfig) -> np.ndarray:
+    """Updates done by the end of each environment step, cumulative: one per learning robot
+    and step once that robot is past its first `agent.warmup` learning steps.
+    (total_steps + 1,) int64, entry 0 = before the first step."""
+    warmup = int(cfg.agent.warmup)
+    learned = dict.fromkeys(cfg.robots.agents, 0)
+    per_step: list[np.ndarray] = []
+    for stage in stages(cfg.curriculum, list(cfg.robots.agents), int(cfg.train.steps)):
+        counts = np.zeros(stage.steps, np.int64)
+        for a in stage.learning:
+            counts[max(0, warmup - learned[a]) :] += 1
+            learned[a] += stage.steps
+        per_step.append(counts)
+    return np.concatenate([np.zeros(1, np.int64), *per_step]).cumsum()
+
+
 def evaluation_steps(cfg: DictConfig) -> list[int]:
     """The environment steps after which the trial evaluates (§4.1)."""
     every, warmup = int(cfg.train.eval_every), int(cfg.agent.warmup)

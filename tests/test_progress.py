@@ -1,0 +1,32 @@
+"""The progress line's ETA counts the updates to come and the evaluations, not a step rate."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from mrbench.config import compose
+from mrbench.progress import STEP_WEIGHT, Progress
+from mrbench.trial import total_steps, update_schedule
+
+
+def test_the_eta_weighs_the_updates_to_come_and_the_evaluations() -> None:
+    # steps 1–50 update nothing (a warm-up), steps 51–100 one update each
+    updates = np.concatenate([np.zeros(51), np.arange(1, 51)])
+    p = Progress("t", 100, 1.0, updates=updates, evaluations=[25, 50, 75, 100])
+    p.start, p.start_steps, p.timing = 0.0, 0, True
+    p.eval_seconds, p.evals_timed = 4.0, 2  # two evaluations took 4 s
+    # at step 50 after 9 s, 4 of them evaluating: 50 steps × 0.1 = 5 units in 5 s
+    work_left = 50 + STEP_WEIGHT * 50
+    assert abs(p.eta(50, 9.0) - (work_left / 1.0 + 2 * 2.0)) < 1e-9
+    plain = Progress("t", 100, 1.0)
+    plain.start, plain.start_steps = 0.0, 0
+    assert abs(plain.eta(50, 5.0) - 5.0) < 1e-9  # without a schedule: steps at the step rate
+
+
+def test_the_update_schedule_is_the_trials() -> None:
+    cfg = compose(["+experiment=curriculum", "curriculum=slow_first"])
+    u = update_schedule(cfg)
+    assert len(u) == total_steps(cfg) + 1 == 40_001
+    assert u[500] == 0 and u[501] == 1  # the slow robot, past its 500 warm-up steps
+    assert u[10_500] == u[10_000] == 9_500  # frozen slow robot, fast robots warming up
+    assert u[10_501] == 9_502 and u[-1] == 92_500
