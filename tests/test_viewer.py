@@ -79,3 +79,53 @@ def test_view_web_prints_one_url_that_serves_the_viewer_on_loopback(tiny_runs: P
     time.sleep(1)
     listening = subprocess.run(["ss", "-ltn"], capture_output=True, text=True).stdout
     assert ":9096" not in listening and ":9886" not in listening
+
+
+@pytest.mark.skipif(shutil.which("chromedriver") is None, reason="needs Debian's chromium-driver")
+def test_the_printed_url_loads_the_web_viewer_in_headless_chromium(
+    tiny_runs: Path, tmp_path: Path
+) -> None:
+    """The page and its wasm canvas come up from the printed URL. Not checked: that the
+    software rasterizer then draws the recording (on 2 busy cores it still showed rerun's
+    loading logo after 2 minutes)."""
+    webdriver = pytest.importorskip("selenium.webdriver")
+    from selenium.webdriver.common.by import By
+
+    folder = _trial(tiny_runs)
+    command = [sys.executable, "-m", "mrbench.cli", "view", str(folder), "--web"]
+    command += ["--port", "9887", "--web-port", "9097"]
+    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    options = webdriver.ChromeOptions()
+    for flag in (
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-quic",
+        "--no-first-run",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        f"--user-data-dir={tmp_path / 'chromium'}",
+        "--window-size=1400,900",
+    ):
+        options.add_argument(flag)
+    options.binary_location = shutil.which("chromium") or "/usr/bin/chromium"
+    browser = None
+    try:
+        (url,) = re.findall(r"http://\S+", proc.stderr.readline())
+        time.sleep(5)  # the servers come up
+        service = webdriver.ChromeService(executable_path=shutil.which("chromedriver"))
+        browser = webdriver.Chrome(options=options, service=service)
+        browser.set_page_load_timeout(120)
+        browser.get(url)
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and not browser.find_elements(By.TAG_NAME, "canvas"):
+            time.sleep(1)
+        assert browser.find_elements(By.TAG_NAME, "canvas"), "the viewer drew no canvas"
+        browser.save_screenshot(str(tmp_path / "web.png"))
+        assert (tmp_path / "web.png").stat().st_size > 0
+    finally:
+        if browser is not None:
+            browser.quit()
+        proc.terminate()
+        proc.wait(timeout=30)
