@@ -10,7 +10,7 @@ import pytest
 
 from mrbench.config import compose
 from mrbench.sim.arena import Arena
-from mrbench.sim.camera import vertical_fov_deg
+from mrbench.sim.optics import vertical_fov_deg
 from mrbench.sim.world import World
 from tests.conftest import NOISE_OFF, world_builder
 

@@ -12,11 +12,7 @@ from typing import Any
 import numpy as np
 
 from mrbench.sim.bullet import p
-
-
-def vertical_fov_deg(hfov_deg: float, width: int, height: int) -> float:
-    """pybullet's `fov` is vertical: tan(v/2) = tan(h/2) · H / W."""
-    return math.degrees(2 * math.atan(math.tan(math.radians(hfov_deg) / 2) * height / width))
+from mrbench.sim.optics import vertical_fov_deg
 
 
 class PybulletCamera:

@@ -33,7 +33,7 @@ import numpy as np
 import torch
 
 from mrbench.sim.arena import Arena
-from mrbench.sim.camera import vertical_fov_deg
+from mrbench.sim.optics import vertical_fov_deg
 
 Tensor = torch.Tensor
 MISS = 1e30  # a distance that stands for "never" (finite: no inf − inf)
