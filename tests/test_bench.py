@@ -23,10 +23,14 @@ KEYS = {
     "trial_steps_per_s",
     "peak_rss_mb",
     "projected_full_experiment_s",
+    "trial_updates",
+    "trial_floor_s",
+    "floor_ratio",
     "assumptions",
 }
 
 
+@pytest.mark.slow  # the whole bench: minutes where bf16 is emulated (304 ms per update)
 def test_bench_writes_every_key(tmp_path: Path) -> None:
     out = tmp_path / "bench.json"
     proc = subprocess.run(
