@@ -1,6 +1,0 @@
-# The pybullet camera's model, ray-cast in numpy for every robot of every world in one call
-# (issue 6); tests/test_raycast.py holds it to >= 99.5 % pixel agreement with `pybullet`.
-defaults:
-  - pybullet
-  - _self_
-backend: raycast

@@ -1,1 +1,0 @@
-"""`mrbench report`: the paper's figures and a summary with statistics, rebuilt from runs/ alone."""

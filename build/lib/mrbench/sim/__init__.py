@@ -1,1 +1,0 @@
-"""The simulated world: corridor geometry, pybullet bodies, camera."""
