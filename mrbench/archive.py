@@ -28,28 +28,20 @@ def archive(runs_dir: Path, dest: Path, replace: bool = False) -> list[tuple[str
     if not runs_dir.is_dir():
         raise ConfigError(f"RUNS_DIR {runs_dir}: no such folder")
     folders = sorted(m.parent for m in runs_dir.rglob("meta.json") if m.parent.name[:5] == "seed=")
-    trials = [(f, f.relative_to(runs_dir)) for f in folders]
-    done = [(f, rel) for f, rel in trials if TrialFolder(f).meta().get("status") == "complete"]
+    done = [f for f in folders if TrialFolder(f).meta().get("status") == "complete"]
     if not done:
         raise ConfigError(f"RUNS_DIR {runs_dir}: no complete trial to archive")
-    # the archive's layout is <experiment>/<condition>/seed=<k>: keep the last three parts
-    out: list[tuple[str, str]] = []
-    clashes = []
-    for src, _ in done:
-        name = Path(*src.parts[-3:])
-        dst = dest / name
-        if dst.exists() and not _same(src, dst) and not replace:
-            clashes.append(str(name))
-        out.append((str(name), "unchanged" if dst.exists() and _same(src, dst) else "archived"))
-    if clashes:
+    # the archive's layout is <experiment>/<condition>/seed=<k>: the last three parts
+    name = {f: Path(*f.parts[-3:]) for f in folders}
+    same = {f: (dest / name[f]).exists() and _same(f, dest / name[f]) for f in done}
+    clashes = [str(name[f]) for f in done if (dest / name[f]).exists() and not same[f]]
+    if clashes and not replace:
         raise ConfigError(
             f"DEST {dest}: {', '.join(clashes)} already archived with other contents; "
             "add --replace to overwrite"
         )
-    for (src, _), (name, what) in zip(done, out, strict=True):
-        if what == "unchanged":
-            continue
-        dst = dest / name
+    for src in (f for f in done if not same[f]):
+        dst = dest / name[src]
         if dst.exists():
             shutil.rmtree(dst)
         for file in FILES:
@@ -58,5 +50,5 @@ def archive(runs_dir: Path, dest: Path, replace: bool = False) -> list[tuple[str
         for folder in FOLDERS:
             if (src / folder).is_dir():
                 shutil.copytree(src / folder, dst / folder)
-    skipped = [(str(Path(*f.parts[-3:])), "not complete, left out") for f, _ in trials]
-    return out + [s for s in skipped if s[0] not in {n for n, _ in out}]
+    out = [(str(name[f]), "unchanged" if same[f] else "archived") for f in done]
+    return out + [(str(name[f]), "not complete, left out") for f in folders if f not in same]

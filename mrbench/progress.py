@@ -63,8 +63,10 @@ class Progress:
             self.evals_timed += 1
 
     def _work(self, steps: int) -> float:
-        done = float(self.updates[steps]) if self.updates is not None else 0.0
-        return done + STEP_WEIGHT * steps if self.updates is not None else float(steps)
+        """Work done by `steps`, in updates; without a schedule, in steps."""
+        if self.updates is None:
+            return float(steps)
+        return float(self.updates[steps]) + STEP_WEIGHT * steps
 
     def eta(self, steps: int, now: float) -> float:
         """Seconds left: the work to come at the rate so far, and the evaluations to come."""

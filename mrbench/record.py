@@ -33,10 +33,6 @@ METRICS: Final = ("wall", "robot", "overtakes")
 TRAIL_EVERY: Final[int] = 20  # eval steps between trajectory strips (each holds the path so far)
 
 
-def _colour(i: int) -> tuple[int, int, int]:
-    return robot_rgb(i)
-
-
 def _box_strip(b: Box) -> np.ndarray:
     corners = b.corners()
     return np.concatenate([corners, corners[:1]])  # closed
@@ -133,7 +129,7 @@ class Recorder:
         log = self.stream.log
         for i, agent in enumerate(agents):
             x, y, yaw = (float(v) for v in poses[i])
-            colour = _colour(self.agents.index(agent))
+            colour = robot_rgb(self.agents.index(agent))
             path = f"{prefix}/robots/{agent}"
             log(
                 f"{path}/body",
@@ -167,10 +163,7 @@ class Recorder:
     def on_stage(self, step: int, present: list[str], obs: dict, infos: dict) -> None:
         """The robots where a stage starts, so the `step` timeline has them from its start."""
         self._at("step", step)
-        poses = np.array([infos[a]["pose"] for a in present])
-        sensors = np.array([infos[a]["sensors"] for a in present])
-        images = np.stack([obs[a][0] for a in present])
-        self._log_robots("world", present, poses, sensors, images)
+        self._log_present(present, obs, infos)
 
     def on_step(self, step: int, present: list[str], obs: dict, infos: dict) -> None:
         hits = [(a, infos[a]["collision"]) for a in present if infos[a]["collision"]]
@@ -180,10 +173,14 @@ class Recorder:
         for agent, kind in hits:
             self.stream.log("events/collisions", rr.TextLog(f"{agent}: {kind}", level="WARN"))
         if step % self.every == 0:
-            poses = np.array([infos[a]["pose"] for a in present])
-            sensors = np.array([infos[a]["sensors"] for a in present])
-            images = np.stack([obs[a][0] for a in present])
-            self._log_robots("world", present, poses, sensors, images)
+            self._log_present(present, obs, infos)
+
+    def _log_present(self, present: list[str], obs: dict, infos: dict) -> None:
+        """The training world's robots as they are now, at the time already set."""
+        poses = np.array([infos[a]["pose"] for a in present])
+        sensors = np.array([infos[a]["sensors"] for a in present])
+        images = np.stack([obs[a][0] for a in present])
+        self._log_robots("world", present, poses, sensors, images)
 
     def on_window(self, step: int, row: dict[str, Any]) -> None:
         self._at("step", step)
@@ -201,7 +198,7 @@ class Recorder:
                 )
                 if t % TRAIL_EVERY == 0 or t == int(trace.steps[j]):  # the path so far
                     trail = [trace.poses[j, : t + 1, i, :2] for i in range(len(trace.agents))]
-                    colours = [_colour(self.agents.index(a)) for a in trace.agents]
+                    colours = [robot_rgb(self.agents.index(a)) for a in trace.agents]
                     self.stream.log(
                         f"{prefix}/trajectories",
                         rr.LineStrips2D(trail, radii=0.005, colors=colours),

@@ -92,8 +92,8 @@ class Painter:
         self.cam_size, self.label_h = (w, h), 18
         rows = len(test.agents) * (h + self.label_h)
         height = max(self.arena_size[1], rows) + 30
-        self.size = (self.arena_size[0] + w + 2 * MARGIN, height + height % 2)  # even: codecs
-        self.size = (self.size[0] + self.size[0] % 2, self.size[1])
+        width = self.arena_size[0] + w + 2 * MARGIN
+        self.size = (width + width % 2, height + height % 2)  # even sizes: codecs want them
         self.background = self._background()
 
     def px(self, xy: np.ndarray) -> np.ndarray:
