@@ -112,7 +112,7 @@ def bench(steps: int = 150, overrides: list[str] | tuple[str, ...] = ()) -> dict
     peak32, peak16 = (matmul_peak(t, device, sync) for t in (torch.float32, torch.bfloat16))
     results["matmul_peak_gflops_per_core"] = {"fp32": peak32, "bf16": peak16}
 
-    # the DQN update: each precision, and three robots' updates together (per robot)
+    # the DQN update: each precision, and every robot's update together (per robot)
     small = "agent.replay_capacity=1000"
     cfg = conf(small)
     flops = update_flops(cfg)
@@ -121,8 +121,9 @@ def bench(steps: int = 150, overrides: list[str] | tuple[str, ...] = ()) -> dict
     for precision in ("fp32", "bf16"):
         agent = _agent(conf(small, f"agent.precision={precision}"))
         updates[precision] = {"ms": 1e3 * _time(agent.update, 20, sync=sync)}
-    group = LearnerGroup([_agent(cfg, k) for k in range(3)])
-    updates["fp32_together_3"] = {"ms": 1e3 * _time(group.update, 5, sync=sync) / 3}
+    n = len(cfg.robots.agents)
+    group = LearnerGroup([_agent(cfg, k) for k in range(n)])
+    updates[f"fp32_together_{n}"] = {"ms": 1e3 * _time(group.update, 5, sync=sync) / n}
     for name, row in updates.items():
         seconds = row["ms"] / 1e3
         row["gflops"] = flops / seconds / 1e9
@@ -162,37 +163,62 @@ def bench(steps: int = 150, overrides: list[str] | tuple[str, ...] = ()) -> dict
 
     # short real trials: env steps per second with and without the updates, alone, on
     # every core at once (as the joblib launcher runs trials), and one trial on two threads
-    results["trial_steps_per_s"] = trial_rates(list(overrides), steps, 1)
+    jobs = paper_jobs(list(overrides))
+    teams = casts(jobs)
+    results["trial_steps_per_s"] = trial_rates(list(overrides), steps, 1, teams)
     with ProcessPoolExecutor(cores, mp_context=multiprocessing.get_context("spawn")) as pool:
-        jobs = [pool.submit(trial_rates, list(overrides), steps, 1) for _ in range(cores)]
-        parallel = [job.result() for job in jobs]
+        futures = [pool.submit(trial_rates, list(overrides), steps, 1, teams) for _ in range(cores)]
+        parallel = [future.result() for future in futures]
     results["trial_steps_per_s_all_cores"] = {
         key: float(np.mean([p[key] for p in parallel])) for key in parallel[0]
     }
-    one = trial_rates(list(overrides), steps, cores, ["3_robots_updates"])
+    everyone = f"{len(teams[-1])}_robots_updates"
+    one = trial_rates(list(overrides), steps, cores, teams[-1:], [everyone])
     torch.set_num_threads(int(full.threads))
     results["launch"] = {
-        f"1_process_x_{cores}_threads_steps_per_s": one["3_robots_updates"],
-        f"{cores}_processes_x_1_thread_steps_per_s": sum(p["3_robots_updates"] for p in parallel),
+        f"1_process_x_{cores}_threads_steps_per_s": one[everyone],
+        f"{cores}_processes_x_1_thread_steps_per_s": sum(p[everyone] for p in parallel),
         "note": "three-robot training steps with updates per second, the whole machine",
     }
     results["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    results.update(project(results, cores, list(overrides)))
+    results.update(project(results, cores, jobs))
     return results
 
 
+def paper_jobs(overrides: list[str]) -> list[Any]:
+    """The composed configs of the trials `mrbench run +experiment=curriculum` launches."""
+    from mrbench.precheck import expand
+
+    return [compose(j) for j in expand([*overrides, "+experiment=curriculum"], multirun=False)]
+
+
+def casts(jobs: list[Any]) -> list[list[str]]:
+    """Each set of robots some stage of `jobs` runs with, fewest first (the curriculum's
+    first stage alone, then all of them)."""
+    found = {
+        tuple(stage.present)
+        for c in jobs
+        for stage in stages(c.curriculum, list(c.robots.agents), int(c.train.steps))
+    }
+    return [list(team) for team in sorted(found, key=len)]
+
+
 def trial_rates(
-    overrides: list[str], steps: int, threads: int, keys: list[str] | None = None
+    overrides: list[str],
+    steps: int,
+    threads: int,
+    teams: list[list[str]],
+    keys: list[str] | None = None,
 ) -> dict[str, float]:
-    """Steps per second of short real trials (1 and 3 robots, with and without updates)
-    and one evaluation's ms per test-run step, on `threads` torch threads. Top-level:
-    worker processes run it too."""
+    """Steps per second of short real trials (each team of robots, with and without
+    updates) and one evaluation's ms per test-run step, on `threads` torch threads.
+    Top-level: worker processes run it too."""
     torch.set_num_threads(threads)
     keep_freed_memory()
     cfg = compose(overrides)
     agents = list(cfg.robots.agents)
     rates = {}
-    for present in (["slow"], agents):
+    for present in teams:
         for learn in (False, True):
             key = f"{len(present)}_robots{'_updates' if learn else ''}"
             if keys is None or key in keys:
@@ -256,7 +282,7 @@ def trial_seconds(c: Any, rates: dict[str, float], test_step_s: float) -> float:
     """One trial of config `c` at the measured rates."""
     seconds = 0.0
     for stage in stages(c.curriculum, list(c.robots.agents), int(c.train.steps)):
-        n = len(stage.present)  # 1 (the slow robot alone) or all of them
+        n = len(stage.present)  # a team `casts` measured
         step_s = 1 / rates[f"{n}_robots"]
         update_s = (1 / rates[f"{n}_robots_updates"] - step_s) / n  # one robot's update
         seconds += stage.steps * (step_s + update_s * len(stage.learning))
@@ -282,13 +308,10 @@ def floor_seconds(updates: int, gflop: float, peaks: dict[str, float], precision
     return updates * per_update
 
 
-def project(results: dict[str, Any], cores: int, overrides: list[str]) -> dict[str, Any]:
+def project(results: dict[str, Any], cores: int, jobs: list[Any]) -> dict[str, Any]:
     """The paper experiment's wall time from the measured rates and its real job list."""
-    from mrbench.precheck import expand  # the jobs `mrbench run +experiment=curriculum` launches
-
     rates = results["trial_steps_per_s_all_cores"]  # every core busy, as under joblib
     test_step_s = rates["eval_ms_per_test_step"] / 1e3
-    jobs = [compose(j) for j in expand([*overrides, "+experiment=curriculum"], multirun=False)]
     per_job = [(str(c.curriculum.name), trial_seconds(c, rates, test_step_s)) for c in jobs]
     per_trial = dict(per_job)
     total = sum(s for _, s in per_job) / cores  # joblib: one trial per core

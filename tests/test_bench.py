@@ -7,11 +7,9 @@ import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
 import pytest
 
-from mrbench.config import ConfigError, compose
-from mrbench.learn.dqn import DQNAgent
+from mrbench.config import compose
 
 KEYS = {
     "matmul_peak_gflops_per_core",
@@ -48,21 +46,6 @@ def test_bench_writes_every_key(tmp_path: Path) -> None:
     assert "projected_full_experiment_s" in proc.stdout
 
 
-def test_bf16_updates_keep_fp32_weights() -> None:
-    cfg = compose(["agent.precision=bf16", "agent.replay_capacity=100", "agent.batch_size=4"])
-    agent = DQNAgent.from_config(cfg, np.random.default_rng(0))
-    rng = np.random.default_rng(1)
-    for t in range(8):
-        agent.replay.add(rng.integers(0, 256, (27, 48), dtype=np.uint8), 0, 10.0, False, t == 0)
-    assert np.isfinite(agent.update())
-    assert all(p.dtype.is_floating_point and p.dtype.itemsize == 4 for p in agent.q.parameters())
-
-
-def test_an_unknown_precision_is_refused() -> None:
-    with pytest.raises(ConfigError, match=r"agent\.precision"):
-        compose(["agent.precision=fp16"])
-
-
 def test_a_bad_override_or_an_absent_gpu_is_a_clear_error() -> None:
     import torch
 
@@ -79,32 +62,6 @@ def test_a_bad_override_or_an_absent_gpu_is_a_clear_error() -> None:
         assert key in proc.stderr and "Traceback" not in proc.stderr
 
 
-def test_bf16_is_the_online_networks_update_only() -> None:
-    """agent.precision=bf16: acting and TD targets stay fp32 (all-bf16 learned worse)."""
-    import torch
-    import torch.nn.functional as F
-
-    cfg = compose(["agent.precision=bf16", "agent.replay_capacity=100", "agent.batch_size=8"])
-    agent = DQNAgent.from_config(cfg, np.random.default_rng(0))
-    rng = np.random.default_rng(1)
-    for t in range(20):
-        agent.replay.add(rng.integers(0, 256, (27, 48), dtype=np.uint8), t % 5, 1.0, False, t == 0)
-    obs = rng.integers(0, 256, (4, 2, 27, 48), dtype=np.uint8)
-    with torch.no_grad():
-        fp32 = agent.q(torch.from_numpy(obs)).argmax(dim=1).numpy()
-    np.testing.assert_array_equal(agent.greedy(obs), fp32)
-    state = agent.rng.bit_generator.state
-    b = agent.replay.sample(8, agent.rng)
-    agent.rng.bit_generator.state = state  # update() draws the same batch
-    with torch.no_grad():
-        q = agent.q(b.obs, bf16=True).gather(1, b.actions[:, None]).squeeze(1)
-        y = b.rewards + cfg.agent.gamma * (1 - b.dones) * agent.target(b.next_obs).max(1).values
-        expected = float(F.smooth_l1_loss(q, y))
-        all_bf16 = agent.target(b.next_obs, bf16=True).max(1).values
-    assert agent.update() == pytest.approx(expected, rel=1e-6)
-    assert not torch.equal(all_bf16, agent.target(b.next_obs).max(1).values)  # it would differ
-
-
 def test_a_trials_updates_are_counted_by_hand() -> None:
     from mrbench.bench import floor_seconds, trial_updates
 
@@ -117,3 +74,10 @@ def test_a_trials_updates_are_counted_by_hand() -> None:
     peaks = {"fp32": 100.0, "bf16": 200.0}
     assert floor_seconds(1000, 1.0, peaks, "fp32") == 10.0
     assert abs(floor_seconds(1000, 1.0, peaks, "bf16") - 1000 * (2 / 3 / 200 + 1 / 3 / 100)) < 1e-9
+
+
+def test_the_bench_measures_each_team_a_paper_stage_runs_with() -> None:
+    from mrbench.bench import casts, paper_jobs
+
+    # slow_first's first stage: the slow robot alone; every other stage: all three
+    assert casts(paper_jobs([])) == [["slow"], ["slow", "fast_1", "fast_2"]]

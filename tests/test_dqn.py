@@ -1,4 +1,4 @@
-"""One robot's learner: ε schedule, warm-up, target refresh, terminal transitions."""
+"""One robot's learner: ε schedule, warm-up, target refresh, terminal transitions, bf16."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import pytest
 import torch
 import torch.nn.functional as F
 
-from mrbench.config import compose
+from mrbench.config import ConfigError, compose
 from mrbench.learn.dqn import DQNAgent, Mode
 
 SMALL = [
@@ -82,3 +82,41 @@ def test_frozen_and_greedy_act_on_the_argmax_without_drawing() -> None:
     best = int(agent.q(torch.from_numpy(obs[None])).argmax())
     assert agent.act(obs, Mode.FROZEN) == best == agent.act(obs, Mode.GREEDY)
     assert agent.rng.bit_generator.state == state
+
+
+def test_bf16_updates_keep_fp32_weights() -> None:
+    cfg = compose(["agent.precision=bf16", "agent.replay_capacity=100", "agent.batch_size=4"])
+    agent = DQNAgent.from_config(cfg, np.random.default_rng(0))
+    rng = np.random.default_rng(1)
+    for t in range(8):
+        agent.replay.add(rng.integers(0, 256, (27, 48), dtype=np.uint8), 0, 10.0, False, t == 0)
+    assert np.isfinite(agent.update())
+    assert all(p.dtype.is_floating_point and p.dtype.itemsize == 4 for p in agent.q.parameters())
+
+
+def test_an_unknown_precision_is_refused() -> None:
+    with pytest.raises(ConfigError, match=r"agent\.precision"):
+        compose(["agent.precision=fp16"])
+
+
+def test_bf16_is_the_online_networks_update_only() -> None:
+    """agent.precision=bf16: acting and TD targets stay fp32 (all-bf16 learned worse)."""
+    cfg = compose(["agent.precision=bf16", "agent.replay_capacity=100", "agent.batch_size=8"])
+    agent = DQNAgent.from_config(cfg, np.random.default_rng(0))
+    rng = np.random.default_rng(1)
+    for t in range(20):
+        agent.replay.add(rng.integers(0, 256, (27, 48), dtype=np.uint8), t % 5, 1.0, False, t == 0)
+    obs = rng.integers(0, 256, (4, 2, 27, 48), dtype=np.uint8)
+    with torch.no_grad():
+        fp32 = agent.q(torch.from_numpy(obs)).argmax(dim=1).numpy()
+    np.testing.assert_array_equal(agent.greedy(obs), fp32)
+    state = agent.rng.bit_generator.state
+    b = agent.replay.sample(8, agent.rng)
+    agent.rng.bit_generator.state = state  # update() draws the same batch
+    with torch.no_grad():
+        q = agent.q(b.obs, bf16=True).gather(1, b.actions[:, None]).squeeze(1)
+        y = b.rewards + cfg.agent.gamma * (1 - b.dones) * agent.target(b.next_obs).max(1).values
+        expected = float(F.smooth_l1_loss(q, y))
+        all_bf16 = agent.target(b.next_obs, bf16=True).max(1).values
+    assert agent.update() == pytest.approx(expected, rel=1e-6)
+    assert not torch.equal(all_bf16, agent.target(b.next_obs).max(1).values)  # it would differ
