@@ -23,13 +23,11 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
-from mrbench import trial as trial_lib
 from mrbench.config import CONF_DIR, ConfigError, validate
 from mrbench.machine import choose_precision, cpu_info
 from mrbench.precheck import task_overrides
-from mrbench.progress import Progress, append_result
-from mrbench.record import Recorder
-from mrbench.runs import (
+from mrbench.store.progress import Progress, append_result
+from mrbench.store.runs import (
     Busy,
     CheckpointError,
     ConfigMismatch,
@@ -38,6 +36,8 @@ from mrbench.runs import (
     now,
     trial_dir,
 )
+from mrbench.trial import loop as trial_lib
+from mrbench.view.record import Recorder
 
 # --- inside Hydra: one trial ------------------------------------------------------------
 

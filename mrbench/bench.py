@@ -22,15 +22,16 @@ import torch
 from torch.utils.flop_counter import FlopCounterMode
 
 from mrbench.config import CAMERA_BACKENDS, compose
-from mrbench.curriculum import stages
-from mrbench.env import MultiRobotEnv
-from mrbench.evaluate import Evaluator
-from mrbench.heap import keep_freed_memory
+from mrbench.env.multi_robot import MultiRobotEnv
+from mrbench.env.spaces import observation_space_of
 from mrbench.learn.dqn import DQNAgent, Mode
 from mrbench.learn.group import LearnerGroup, update_all
+from mrbench.learn.heap import keep_freed_memory
 from mrbench.machine import choose_precision, cpu_info
 from mrbench.sim.world import images_of
-from mrbench.trial import evaluation_steps, together, update_schedule
+from mrbench.trial.curriculum import stages
+from mrbench.trial.evaluate import Evaluator
+from mrbench.trial.loop import evaluation_steps, together, update_schedule
 
 
 def _time(
@@ -134,7 +135,7 @@ def bench(steps: int = 150, overrides: list[str] | tuple[str, ...] = ()) -> dict
     # acting and evaluation
     agent = _agent(cfg)
     runs = int(cfg.train.eval_runs)  # an evaluation's batch: one observation per test run
-    batch = np.zeros((runs, 2, int(cfg.camera.height), int(cfg.camera.width)), np.uint8)
+    batch = np.zeros((runs, *observation_space_of(cfg).shape), np.uint8)  # (R, FRAMES, H, W)
     results["greedy_forward_ms"] = {
         f"batch_{n}": 1e3 * _time(lambda n=n: agent.greedy(batch[:n]), 50) for n in (1, runs)
     }

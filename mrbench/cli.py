@@ -42,7 +42,7 @@ def main() -> None:
 def run(ctx: typer.Context) -> None:
     """Run trials with Hydra: `+experiment=curriculum` is the paper; any Hydra flag works."""
     from mrbench.precheck import check_args
-    from mrbench.runs import ConfigMismatch
+    from mrbench.store.runs import ConfigMismatch
 
     args = list(ctx.args)
     try:
@@ -60,8 +60,8 @@ def list_runs(
     runs_dir: Annotated[Path, typer.Argument(help="the run store to list")] = Path("runs"),
 ) -> None:
     """List every trial under RUNS_DIR: status, steps, last evaluation, age."""
-    from mrbench.progress import format_table
-    from mrbench.runs import list_trials
+    from mrbench.store.progress import format_table
+    from mrbench.store.runs import list_trials
 
     if not runs_dir.is_dir():
         raise fail(f"RUNS_DIR {runs_dir}: no such folder")
@@ -107,7 +107,7 @@ def archive_trials(
     ] = False,
 ) -> None:
     """Copy each complete trial's small files (tables, config, meta, traces) into DEST."""
-    from mrbench.archive import archive
+    from mrbench.store.archive import archive
 
     try:
         rows = archive(runs_dir, dest, replace)
@@ -145,7 +145,7 @@ def view(
 
     import yaml
 
-    from mrbench.record import (
+    from mrbench.view.record import (
         RECORDING,
         disable_analytics,
         longest_traced_run,
@@ -228,7 +228,7 @@ def video(
     ] = None,
 ) -> None:
     """Write a traced test run as an mp4: arena, robots, trails, cameras, collisions."""
-    from mrbench.video import load_run, write_video
+    from mrbench.view.video import load_run, write_video
 
     if out.suffix != ".mp4":
         raise fail(f"--out {out}: must end in .mp4")
@@ -278,8 +278,8 @@ def arena(
     seed: Annotated[int, typer.Option(help="seed of the start-point draw and jitter")] = 0,
 ) -> None:
     """Draw the world: arena, robots, sensor rays and each robot's camera image."""
-    from mrbench.draw import draw_arena
-    from mrbench.env import make_env
+    from mrbench.env.multi_robot import make_env
+    from mrbench.view.draw import draw_arena
 
     try:
         env = make_env(overrides)

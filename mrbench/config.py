@@ -18,9 +18,9 @@ from hydra.errors import HydraException
 from omegaconf import MISSING, DictConfig, OmegaConf, open_dict
 from omegaconf.errors import OmegaConfBaseException
 
-from mrbench.curriculum import stages
 from mrbench.errors import ConfigError
 from mrbench.sim.arena import START_POINTS
+from mrbench.trial.curriculum import stages
 
 CONF_DIR: Final[Path] = Path(__file__).resolve().parent / "conf"  # shipped in the wheel
 

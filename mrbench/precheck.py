@@ -21,7 +21,7 @@ from hydra.types import RunMode
 
 from mrbench.config import compose
 from mrbench.errors import ConfigError
-from mrbench.runs import MetaError, TrialFolder, trial_dir
+from mrbench.store.runs import MetaError, TrialFolder, trial_dir
 
 
 class Args(NamedTuple):

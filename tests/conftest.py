@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import Final
 
 import numpy as np
 import pytest
@@ -14,6 +17,18 @@ from mrbench.sim.arena import Arena
 from mrbench.sim.world import World
 
 NOISE_OFF = ["robots.noise.translation=0", "robots.noise.rotation_deg=0"]
+TINY: Final = ["+experiment=tiny"]  # conf/experiment/tiny.yaml: seconds a trial; -m: 4 trials
+
+
+def tiny(*overrides: str) -> DictConfig:
+    """The tiny experiment's config (one trial: seed 0, no curriculum, unless overridden)."""
+    return compose([*TINY, *overrides])
+
+
+def mrbench(tmp: Path, *args: str, runs: Path | None = None) -> subprocess.CompletedProcess:
+    """`mrbench run ARGS` in tmp (Hydra's outputs/ go there), trials into runs (tmp/runs)."""
+    command = [sys.executable, "-m", "mrbench.cli", "run", *args, f"run.dir={runs or tmp / 'runs'}"]
+    return subprocess.run(command, cwd=tmp, capture_output=True, text=True, check=False)
 
 
 @pytest.fixture(scope="session")
@@ -48,11 +63,9 @@ def world_at(cfg: DictConfig) -> Iterator:
 
 @pytest.fixture(scope="session")
 def tiny_runs(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A run store with the smoke experiment at tiny size (4 complete trials with traces),
+    """A run store with the tiny experiment's sweep (4 complete trials with traces),
     made once per test session; tests must not change it."""
-    from tests.test_app import TINY, mrbench
-
     tmp = tmp_path_factory.mktemp("tiny")
-    done = mrbench(tmp, "+experiment=smoke", *TINY)
+    done = mrbench(tmp, "-m", *TINY)
     assert done.returncode == 0, done.stderr[-2000:]
     return tmp / "runs"

@@ -16,27 +16,8 @@ from rerun.chunk import RrdReader
 
 from mrbench.config import compose, group_options
 from mrbench.precheck import expand
-from mrbench.runs import TrialFolder
-
-TINY = [
-    "train.steps=40",
-    "train.window=10",
-    "train.eval_every=20",
-    "train.eval_runs=2",
-    "test.max_steps=20",
-    "agent.warmup=10",
-    "agent.replay_capacity=100",
-    "agent.batch_size=4",
-    "run.checkpoint_every=10",
-    "run.experiment=t",
-    "curriculum.scale=0.002",  # slow_first: 20 steps alone, 12 frozen
-]
-
-
-def mrbench(tmp: Path, *args: str, runs: Path | None = None) -> subprocess.CompletedProcess:
-    """`mrbench run ARGS` in tmp (Hydra's outputs/ go there), trials into runs (tmp/runs)."""
-    command = [sys.executable, "-m", "mrbench.cli", "run", *args, f"run.dir={runs or tmp / 'runs'}"]
-    return subprocess.run(command, cwd=tmp, capture_output=True, text=True, check=False)
+from mrbench.store.runs import TrialFolder
+from tests.conftest import TINY, mrbench, tiny
 
 
 def csvs(folder: Path) -> tuple[bytes, bytes]:
@@ -45,7 +26,7 @@ def csvs(folder: Path) -> tuple[bytes, bytes]:
 
 @pytest.mark.parametrize("experiment", group_options("experiment"))
 def test_every_experiment_composes_for_each_of_its_jobs(experiment: str) -> None:
-    jobs = expand([f"+experiment={experiment}"], multirun=False)
+    jobs = expand([f"+experiment={experiment}"], multirun=True)  # tiny sweeps only with -m
     expected = 20 if experiment == "curriculum" else 4  # seeds × {none, slow_first}
     assert len(jobs) == expected
     conditions = set()
@@ -63,9 +44,9 @@ def test_the_paper_experiment_is_the_papers_sizes() -> None:
 
 
 def test_smoke_runs_every_trial_and_a_second_run_trains_nothing(tmp_path: Path) -> None:
-    first = mrbench(tmp_path, "+experiment=smoke", *TINY)
+    first = mrbench(tmp_path, "-m", *TINY)
     assert first.returncode == 0, first.stderr[-2000:]
-    folders = sorted((tmp_path / "runs" / "t").glob("*/seed=*"))
+    folders = sorted((tmp_path / "runs" / "tiny").glob("*/seed=*"))
     assert len(folders) == 4
     for folder in folders:
         meta = TrialFolder(folder).meta()
@@ -81,16 +62,16 @@ def test_smoke_runs_every_trial_and_a_second_run_trains_nothing(tmp_path: Path) 
         assert [p.name for p in (folder / "checkpoints").iterdir()] == ["final.pt"]
     assert first.stdout.count("complete") == 4
     before = {f: csvs(f) for f in folders}
-    second = mrbench(tmp_path, "+experiment=smoke", *TINY)
+    second = mrbench(tmp_path, "-m", *TINY)
     assert second.returncode == 0 and second.stdout.count("skipped") == 4
     assert {f: csvs(f) for f in folders} == before
 
 
 def test_a_killed_trial_resumes_bit_identically(tmp_path: Path) -> None:
-    args = [*TINY[1:-1], "train.steps=160", "curriculum=slow_first", "curriculum.scale=0.003"]
+    args = [*TINY, "train.steps=160", "curriculum=slow_first", "curriculum.scale=0.003"]
     whole = mrbench(tmp_path, *args, runs=tmp_path / "whole")
     assert whole.returncode == 0, whole.stderr[-2000:]
-    (reference,) = (tmp_path / "whole" / "t").glob("*/seed=0")
+    (reference,) = (tmp_path / "whole" / "tiny").glob("*/seed=0")
 
     runs = tmp_path / "killed"
     command = [sys.executable, "-m", "mrbench.cli", "run", *args, f"run.dir={runs}"]
@@ -99,12 +80,12 @@ def test_a_killed_trial_resumes_bit_identically(tmp_path: Path) -> None:
     )
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and not list(
-        runs.glob("t/*/seed=0/checkpoints/ckpt-*0050.pt")
+        runs.glob("tiny/*/seed=0/checkpoints/ckpt-*0050.pt")
     ):
         time.sleep(0.02)
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
-    (folder,) = runs.glob("t/*/seed=0")
+    (folder,) = runs.glob("tiny/*/seed=0")
     assert TrialFolder(folder).meta()["status"] == "running"  # killed mid-run
     listed = subprocess.run(
         [sys.executable, "-m", "mrbench.cli", "ls", str(runs)], capture_output=True, text=True
@@ -146,8 +127,8 @@ def test_a_corrupt_checkpoint_falls_back_to_the_one_before(tmp_path: Path) -> No
 
 
 def test_a_locked_folder_is_reported_busy_and_left_alone(tmp_path: Path) -> None:
-    cfg = compose([*TINY, f"run.dir={tmp_path / 'runs'}"])
-    from mrbench.runs import trial_dir
+    cfg = tiny(f"run.dir={tmp_path / 'runs'}")
+    from mrbench.store.runs import trial_dir
 
     folder = TrialFolder(trial_dir(cfg, TINY))
     with folder.lock():
@@ -159,7 +140,7 @@ def test_a_locked_folder_is_reported_busy_and_left_alone(tmp_path: Path) -> None
 
 def test_a_folder_of_another_config_is_refused(tmp_path: Path) -> None:
     assert mrbench(tmp_path, *TINY).returncode == 0
-    (folder,) = (tmp_path / "runs" / "t").glob("*/seed=0")
+    (folder,) = (tmp_path / "runs" / "tiny").glob("*/seed=0")
     stored = folder / "config.yaml"
     stored.write_text(stored.read_text().replace("gamma: 0.95", "gamma: 0.9"))
     before = csvs(folder)
@@ -174,12 +155,14 @@ def test_a_folder_of_another_config_is_refused(tmp_path: Path) -> None:
 
 def test_a_failing_trial_does_not_stop_the_sweep(tmp_path: Path) -> None:
     # a 30 × 30 kernel does not fit a 27 × 48 image: that trial fails as it builds its network
-    result = mrbench(tmp_path, "-m", "agent.network.kernel=8,30", *TINY)
+    result = mrbench(
+        tmp_path, "-m", "agent.network.kernel=8,30", *TINY, "seed=0", "curriculum=none"
+    )
     assert result.returncode == 1
     lines = [line for line in result.stdout.splitlines() if "seed=0" in line]
     assert any("kernel=30" in line and "failed" in line for line in lines)
     assert any("kernel=30" not in line and "complete" in line for line in lines)
-    (failed,) = (tmp_path / "runs" / "t").glob("*kernel=30*/seed=0")
+    (failed,) = (tmp_path / "runs" / "tiny").glob("*kernel=30*/seed=0")
     meta = TrialFolder(failed).meta()
     assert meta["status"] == "failed" and meta["error"]
 
@@ -215,23 +198,29 @@ def test_bad_input_is_one_line_exit_2_and_nothing_under_runs(
 def test_same_seed_same_metrics_across_launchers_and_a_reused_worker(tmp_path: Path) -> None:
     # joblib with one worker runs both seeds in the same process, one after the other.
     joblib = mrbench(
-        tmp_path, "-m", "seed=3,4", "hydra.launcher.n_jobs=1", *TINY, runs=tmp_path / "j"
+        tmp_path,
+        "-m",
+        "seed=3,4",
+        "curriculum=none",
+        "hydra.launcher.n_jobs=1",
+        *TINY,
+        runs=tmp_path / "j",
     )
     basic = mrbench(tmp_path, "seed=4", "hydra/launcher=basic", *TINY, runs=tmp_path / "b")
     assert joblib.returncode == 0 and basic.returncode == 0, joblib.stderr[-2000:]
-    (a,) = (tmp_path / "j" / "t").glob("*/seed=4")
-    (b,) = (tmp_path / "b" / "t").glob("*/seed=4")
+    (a,) = (tmp_path / "j" / "tiny").glob("*/seed=4")
+    (b,) = (tmp_path / "b" / "tiny").glob("*/seed=4")
     assert csvs(a) == csvs(b)
 
 
 def _start_and_wait_for_a_checkpoint(tmp_path: Path, runs: Path) -> subprocess.Popen:
-    args = [*TINY[1:-1], "train.steps=400", "run.experiment=t"]
+    args = [*TINY, "train.steps=400"]
     command = [sys.executable, "-m", "mrbench.cli", "run", *args, f"run.dir={runs}"]
     proc = subprocess.Popen(
         command, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
     )
     deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and not list(runs.glob("t/*/seed=0/checkpoints/ckpt-*")):
+    while time.monotonic() < deadline and not list(runs.glob("tiny/*/seed=0/checkpoints/ckpt-*")):
         time.sleep(0.02)
     return proc
 
@@ -239,7 +228,7 @@ def _start_and_wait_for_a_checkpoint(tmp_path: Path, runs: Path) -> subprocess.P
 def test_sigterm_marks_the_trial_interrupted_and_ls_tells_live_from_dead(tmp_path: Path) -> None:
     runs = tmp_path / "runs"
     proc = _start_and_wait_for_a_checkpoint(tmp_path, runs)
-    (folder,) = runs.glob("t/*/seed=0")
+    (folder,) = runs.glob("tiny/*/seed=0")
     ls = [sys.executable, "-m", "mrbench.cli", "ls", str(runs)]
     live = subprocess.run(ls, capture_output=True, text=True).stdout
     proc.send_signal(signal.SIGTERM)
@@ -254,7 +243,7 @@ def test_a_complete_trial_with_an_unreadable_meta_is_refused_not_retrained(
     tmp_path: Path,
 ) -> None:
     assert mrbench(tmp_path, *TINY).returncode == 0
-    (folder,) = (tmp_path / "runs" / "t").glob("*/seed=0")
+    (folder,) = (tmp_path / "runs" / "tiny").glob("*/seed=0")
     before = csvs(folder)
     (folder / "meta.json").write_text('{"status": "compl')  # truncated
     result = mrbench(tmp_path, *TINY)
@@ -281,7 +270,7 @@ def test_two_commands_never_share_hydras_output_folder(tmp_path: Path) -> None:
         for r in ("a", "b")
     )
     assert first.wait(timeout=300) == 0 and second.wait(timeout=300) == 0
-    assert len(list((tmp_path / "outputs" / "t").iterdir())) == 2
+    assert len(list((tmp_path / "outputs" / "tiny").iterdir())) == 2
 
 
 def test_an_unusable_run_dir_is_one_line_and_nothing_is_written(tmp_path: Path) -> None:

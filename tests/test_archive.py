@@ -8,7 +8,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from mrbench.runs import TrialFolder
+from mrbench.store.runs import TrialFolder
 
 
 def cli(*args: str | Path) -> subprocess.CompletedProcess:
@@ -34,7 +34,7 @@ def test_the_archive_holds_the_small_files_and_reports_byte_identically(
     archived = cli("archive", runs, tmp_path / "results")
     assert archived.returncode == 0, archived.stderr
     assert archived.stdout.count("archived") == 4
-    trials = sorted((tmp_path / "results" / "t").glob("*/seed=*"))
+    trials = sorted((tmp_path / "results" / "tiny").glob("*/seed=*"))
     assert len(trials) == 4
     for trial in trials:
         names = {p.name for p in trial.iterdir()}
@@ -51,7 +51,7 @@ def test_the_archive_holds_the_small_files_and_reports_byte_identically(
     assert cli("report", runs, "--out", tmp_path / "a").returncode == 0
     assert cli("report", tmp_path / "results", "--out", tmp_path / "b").returncode == 0
     a, b = files(tmp_path / "a"), files(tmp_path / "b")
-    assert a.keys() == b.keys() and "t/fig9_curriculum.png" in a
+    assert a.keys() == b.keys() and "tiny/fig9_curriculum.png" in a
     assert a == b
     # archiving again changes nothing
     again = cli("archive", runs, tmp_path / "results")
@@ -63,7 +63,7 @@ def test_an_archived_trial_with_other_contents_is_refused_unless_replaced(
 ) -> None:
     runs = tiny_runs
     assert cli("archive", runs, tmp_path / "results").returncode == 0
-    (trial,) = (tmp_path / "results" / "t").glob("*curriculum=none*/seed=0")
+    (trial,) = (tmp_path / "results" / "tiny").glob("*curriculum=none*/seed=0")
     (trial / "eval.csv").write_text("eval\n")
     refused = cli("archive", runs, tmp_path / "results")
     assert refused.returncode == 2 and "--replace" in refused.stderr
@@ -78,7 +78,7 @@ def test_incomplete_trials_stay_out_and_an_empty_store_is_an_error(
     tiny_runs: Path, tmp_path: Path
 ) -> None:
     runs = tiny_runs
-    (folder,) = runs.glob("t/*curriculum=none*/seed=1")
+    (folder,) = runs.glob("tiny/*curriculum=none*/seed=1")
     meta = TrialFolder(folder).meta()
     TrialFolder(folder).write_meta(status="interrupted")
     try:

@@ -9,7 +9,7 @@ import pytest
 from pettingzoo.test import parallel_api_test
 
 from mrbench.config import ConfigError
-from mrbench.env import make_env
+from mrbench.env.multi_robot import make_env
 from tests.conftest import NOISE_OFF
 
 

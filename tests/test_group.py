@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 import torch
 
-from mrbench import trial
 from mrbench.config import compose
 from mrbench.learn.dqn import DQNAgent
 from mrbench.learn.group import LearnerGroup, update_all
-from tests.test_trial import TINY
+from mrbench.trial import loop as trial
+from tests.conftest import tiny
 
 # fp32: the exact reference, so together and one by one agree to rounding (bf16 convolutions
 # under vmap round differently, ≈ 1e-4)
@@ -81,8 +81,8 @@ def test_a_group_needs_the_same_learners_and_two_of_them() -> None:
 
 def test_a_trial_can_update_together_on_the_cpu() -> None:
     fp32 = "agent.precision=fp32"
-    together = trial.run(compose([*TINY, fp32, "agent.update_together=true"]))
-    apart = trial.run(compose([*TINY, fp32, "agent.update_together=false"]))
+    together = trial.run(tiny(fp32, "agent.update_together=true"))
+    apart = trial.run(tiny(fp32, "agent.update_together=false"))
     assert all(learner.updates == 40 - 10 for learner in together.learners.values())
     losses = together.train.filter(like="loss_")
     assert list(losses.columns) == ["loss_slow", "loss_fast_1", "loss_fast_2"]
@@ -94,7 +94,7 @@ def test_a_trial_can_update_together_on_the_cpu() -> None:
 def test_a_grouped_learners_checkpoint_holds_its_own_slice_only() -> None:
     import io
 
-    from mrbench.runs import to_tensors
+    from mrbench.store.runs import to_tensors
 
     learners = _learners()
     LearnerGroup(learners).update()

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import platform
 
-from mrbench.heap import keep_freed_memory
+from mrbench.learn.heap import keep_freed_memory
 
 
 def test_thresholds_are_set_under_glibc_and_skipped_elsewhere() -> None:

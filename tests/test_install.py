@@ -101,9 +101,9 @@ def test_a_wheel_without_extras_runs_a_trial_and_a_report_outside_the_clone(
 
 def test_the_report_and_the_recorder_do_not_load_the_simulator() -> None:
     code = (
-        "import sys, mrbench.report.summary, mrbench.report.figures, mrbench.record, "
-        "mrbench.archive, mrbench.video; "
-        "print(sorted(m for m in ('pybullet', 'mrbench.env', 'mrbench.sim.world') "
+        "import sys, mrbench.report.summary, mrbench.report.figures, mrbench.view.record, "
+        "mrbench.store.archive, mrbench.view.video; "
+        "print(sorted(m for m in ('pybullet', 'mrbench.env.multi_robot', 'mrbench.sim.world') "
         "if m in sys.modules))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)

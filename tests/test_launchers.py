@@ -10,8 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from mrbench.runs import TrialFolder
-from tests.test_app import TINY, mrbench
+from mrbench.store.runs import TrialFolder
+from tests.conftest import TINY, mrbench
 
 # Join the running head; the launcher sets an object-store size (only allowed for a head it
 # starts) unless the key is there already, so it is given, as null.
@@ -22,7 +22,7 @@ RAY_HEAD = [
 
 
 def _complete(runs: Path) -> list[Path]:
-    folders = sorted(runs.glob("t/*/seed=*"))
+    folders = sorted(runs.glob("tiny/*/seed=*"))
     return [f for f in folders if TrialFolder(f).meta().get("status") == "complete"]
 
 
@@ -33,6 +33,7 @@ def test_submitit_local_runs_a_sweep(tmp_path: Path) -> None:
         tmp_path,
         "-m",
         "seed=0,1",
+        "curriculum=none",
         "hydra/launcher=submitit_local",
         "hydra.launcher.timeout_min=10",
         *TINY,
@@ -51,7 +52,9 @@ def test_ray_runs_a_sweep_on_a_local_head(tmp_path: Path) -> None:
     start = [ray, "start", "--head", "--num-cpus=2", "--include-dashboard=false"]
     subprocess.run([*start, "--disable-usage-stats"], check=True)
     try:
-        result = mrbench(tmp_path, "-m", "seed=0,1", "hydra/launcher=ray", *RAY_HEAD, *TINY)
+        result = mrbench(
+            tmp_path, "-m", "seed=0,1", "curriculum=none", "hydra/launcher=ray", *RAY_HEAD, *TINY
+        )
     finally:
         subprocess.run([ray, "stop", "--force"], check=False)
     assert result.returncode == 0, result.stderr[-3000:]

@@ -49,13 +49,13 @@ def test_a_learner_and_the_trials_meta_record_the_choice(tmp_path) -> None:
 
     from mrbench.config import compose
     from mrbench.learn.dqn import DQNAgent
-    from mrbench.runs import TrialFolder
+    from mrbench.store.runs import TrialFolder
 
     cfg = compose(["agent.replay_capacity=100"])
     agent = DQNAgent.from_config(cfg, np.random.default_rng(0))
     expected = choose_precision("auto", "cpu", cpu_info())
     assert (agent.precision, agent.precision_reason) == expected
-    folder = TrialFolder(tmp_path / "t")
+    folder = TrialFolder(tmp_path / "tiny")
     folder.start_meta(cfg, 10)
     meta = folder.meta()
     assert (meta["precision"], meta["precision_reason"]) == expected

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from mrbench.config import compose
-from mrbench.progress import STEP_WEIGHT, Progress
-from mrbench.trial import total_steps, update_schedule
+from mrbench.store.progress import STEP_WEIGHT, Progress
+from mrbench.trial.loop import total_steps, update_schedule
 
 
 def test_the_eta_weighs_the_updates_to_come_and_the_evaluations() -> None:

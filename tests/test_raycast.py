@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from mrbench.config import compose
-from mrbench.env import MultiRobotEnv
+from mrbench.env.multi_robot import MultiRobotEnv
 from mrbench.sim.arena import Arena
 from mrbench.sim.raycast import RaycastCamera, others_of
 from mrbench.sim.world import World, images_of

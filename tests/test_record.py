@@ -11,8 +11,8 @@ import pandas as pd
 import pytest
 from rerun.chunk import RrdReader
 
-from mrbench.record import rerun_command
-from tests.test_app import TINY, mrbench
+from mrbench.view.record import rerun_command
+from tests.conftest import TINY, mrbench
 
 
 def rows_per_entity(path: Path) -> Counter:
@@ -27,7 +27,7 @@ def trial(tmp_path_factory: pytest.TempPathFactory) -> Path:
     tmp = tmp_path_factory.mktemp("record")
     result = mrbench(tmp, *TINY, "run.record_every=5")
     assert result.returncode == 0, result.stderr[-2000:]
-    (folder,) = (tmp / "runs" / "t").glob("*/seed=0")
+    (folder,) = (tmp / "runs" / "tiny").glob("*/seed=0")
     return folder
 
 
@@ -91,7 +91,7 @@ def test_view_of_a_folder_without_a_recording_is_a_clear_error(tmp_path: Path) -
 
 
 def test_the_layout_opens_on_the_training_timeline_with_a_test_run_tab(trial: Path) -> None:
-    from mrbench.record import blueprint, longest_traced_run
+    from mrbench.view.record import blueprint, longest_traced_run
 
     run = longest_traced_run(trial)
     assert run is not None and run.startswith("eval/")

@@ -14,7 +14,7 @@ import yaml
 from mrbench.config import compose
 from mrbench.report.aggregate import ReportError, load
 from mrbench.report.summary import report
-from mrbench.runs import stored_config
+from mrbench.store.runs import stored_config
 
 AGENTS = "slow,fast_1,fast_2"
 

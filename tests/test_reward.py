@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 from omegaconf import DictConfig
 
-from mrbench.reward import Rewards, is_far, reward
+from mrbench.env.reward import Rewards, is_far, reward
 
 
 @pytest.mark.parametrize(

@@ -9,25 +9,15 @@ import pandas as pd
 import pytest
 import torch
 
-from mrbench import trial
 from mrbench.config import compose
-from mrbench.evaluate import Evaluator, eval_seed
-from mrbench.runs import from_tensors, to_tensors
-
-TINY = [
-    "train.steps=40",
-    "train.window=10",
-    "train.eval_every=20",
-    "train.eval_runs=2",
-    "test.max_steps=25",
-    "agent.warmup=10",
-    "agent.replay_capacity=100",
-    "agent.batch_size=4",
-]
+from mrbench.store.runs import from_tensors, to_tensors
+from mrbench.trial import loop as trial
+from mrbench.trial.evaluate import Evaluator, eval_seed
+from tests.conftest import TINY, tiny
 
 
 def _run(*overrides: str) -> trial.TrialResult:
-    return trial.run(compose([*TINY, *overrides]))
+    return trial.run(tiny(*overrides))
 
 
 def test_same_seed_gives_bit_identical_metrics() -> None:
@@ -39,7 +29,10 @@ def test_same_seed_gives_bit_identical_metrics() -> None:
 
 def test_tables_count_windows_evaluations_and_both_step_axes() -> None:
     result = _run(
-        "curriculum=slow_first", "curriculum.stages.0.steps=20", "curriculum.stages.1.steps=10"
+        "curriculum=slow_first",
+        "curriculum.scale=1",
+        "curriculum.stages.0.steps=20",
+        "curriculum.stages.1.steps=10",
     )
     train, evals = result.train, result.evals
     # 20 steps slow alone, 10 with slow frozen, 30 all learning (40 three-robot steps in all).
@@ -52,9 +45,9 @@ def test_tables_count_windows_evaluations_and_both_step_axes() -> None:
     assert evals.groupby("eval")["env_step"].first().tolist() == [20, 40, 60]
     assert (evals.groupby("eval").size() == 2).all()
     assert evals.loc[evals["eval"] == 0, "present"].eq("slow").all()
-    assert evals["steps"].between(1, 25).all()
+    assert evals["steps"].between(1, 20).all()  # test.max_steps
     ended = evals[evals["end"] != "none"]
-    assert ended["ended_by"].ne("").all() and ended["steps"].lt(25).all()
+    assert ended["ended_by"].ne("").all() and ended["steps"].lt(20).all()
 
 
 def test_evaluations_are_the_same_across_trials() -> None:
@@ -84,7 +77,7 @@ def test_the_slow_robot_alone_learns_to_drive_laps() -> None:
 
 
 def _random_policy_steps() -> float:
-    from mrbench.env import make_env
+    from mrbench.env.multi_robot import make_env
 
     env = make_env(mode="test", agents=["slow"])
     rng = np.random.default_rng(0)
@@ -118,6 +111,7 @@ def test_resuming_from_a_checkpoint_is_bit_identical(at: int) -> None:
     overrides = [
         *TINY,
         "curriculum=slow_first",
+        "curriculum.scale=1",
         "curriculum.stages.0.steps=20",
         "curriculum.stages.1.steps=10",
     ]

@@ -9,11 +9,11 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from mrbench.video import Painter, load_run
+from mrbench.view.video import Painter, load_run
 
 
 def _trial(runs: Path) -> Path:
-    (folder,) = runs.glob("t/*curriculum=slow_first*/seed=0")
+    (folder,) = runs.glob("tiny/*curriculum=slow_first*/seed=0")
     return folder
 
 
@@ -41,7 +41,7 @@ def test_a_decoded_frame_shows_each_robot_where_the_trace_puts_it(
     folder = _trial(tiny_runs)
     test = load_run(folder, run=0)
     painter = Painter(test)
-    from mrbench.video import write_video
+    from mrbench.view.video import write_video
 
     write_video(test, tmp_path / "run.mp4")
     video = cv2.VideoCapture(str(tmp_path / "run.mp4"))

@@ -16,14 +16,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mrbench.palette import robot_rgb
-from mrbench.record import RECORDING, longest_traced_run, rerun_command, save_blueprint
+from mrbench.view.palette import robot_rgb
+from mrbench.view.record import RECORDING, longest_traced_run, rerun_command, save_blueprint
 
 pytestmark = pytest.mark.slow
 
 
 def _trial(runs: Path) -> Path:
-    (folder,) = runs.glob("t/*curriculum=none*/seed=0")
+    (folder,) = runs.glob("tiny/*curriculum=none*/seed=0")
     return folder
 
 

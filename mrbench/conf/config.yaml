@@ -46,7 +46,7 @@ hydra:
     subdir: ${hydra.job.num}
   callbacks:
     summary:
-      _target_: mrbench.progress.SweepSummary
+      _target_: mrbench.store.progress.SweepSummary
   help:
     app_name: mrbench run
     header: |

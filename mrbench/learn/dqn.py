@@ -10,6 +10,7 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
+from mrbench.env.spaces import action_space_of, observation_space_of
 from mrbench.learn.network import QNetwork
 from mrbench.learn.optim import RMSpropGraves
 from mrbench.learn.replay import ReplayMemory
@@ -59,8 +60,8 @@ class DQNAgent:
     def from_config(cls, cfg: Any, rng: np.random.Generator) -> DQNAgent:
         """A robot's learner for a whole composed config: the observation shape, the
         number of actions and the device come from it."""
-        obs_shape = (2, int(cfg.camera.height), int(cfg.camera.width))
-        n_actions = len(cfg.robots.actions)
+        obs_shape = observation_space_of(cfg).shape
+        n_actions = int(action_space_of(cfg).n)
         return cls(cfg.agent, cfg.reward.profit_sharing, obs_shape, n_actions, rng, str(cfg.device))
 
     # --- acting --------------------------------------------------------------------------

@@ -1,4 +1,4 @@
-"""The paper's CNN (§4.1): two 8×8 conv + 2×2 max-pool stages, one hidden layer, 5 Q-values."""
+"""The paper's CNN (§4.1): two conv + max-pool stages, one hidden layer, a Q-value per action."""
 
 from __future__ import annotations
 
@@ -9,9 +9,9 @@ from torch import nn
 
 
 class QNetwork(nn.Module):
-    """(N, 2, 27, 48) uint8 → (N, A) float32 Q-values.
+    """(N, FRAMES, H, W) uint8 → (N, A) float32 Q-values; sizes from `agent.network`.
 
-    conv 32@8×8 stride 1 → pool 2 → conv 32@8×8 → pool 2 → 192 → FC 256 → A, ReLU after
+    conv filters@kernel² stride 1 → pool → conv → pool → flatten → FC hidden → A, ReLU after
     each hidden stage (SPEC §2). Max-pool and ReLU commute, so pooling first is exact.
     `forward(obs, bf16=True)` runs the convolutions (≈ all the FLOPs) under bf16 autocast and
     the small fully connected head in fp32.
@@ -30,7 +30,7 @@ class QNetwork(nn.Module):
             nn.Flatten(),
         )
         with torch.no_grad():
-            flat = self.features(torch.zeros(1, *in_shape)).shape[1]  # 192 for 2×27×48
+            flat = self.features(torch.zeros(1, *in_shape)).shape[1]  # what the convolutions leave
         self.head = nn.Sequential(
             nn.Linear(flat, int(cfg.hidden)), nn.ReLU(), nn.Linear(int(cfg.hidden), n_actions)
         )

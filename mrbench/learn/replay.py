@@ -1,10 +1,10 @@
 """One robot's uniform replay memory (§4.1) with profit sharing (eq. 4).
 
-Each 27 × 48 frame is stored once. Transition j holds the frame f_j its state starts with;
+Each H × W camera frame is stored once. Transition j holds the frame f_j its state starts with;
 its state is (f_j, f_{j-1}) — or (f_j, f_j) at an episode's start — and its next state is
 (f_{j+1}, f_j). Frames live in a ring one slot longer than the transitions', so the oldest
 transition's previous frame and the newest one's next frame are both still there. A full
-memory of 100,000 transitions holds about 130 MB of frames.
+memory holds (agent.replay_capacity + 1) × H × W bytes of frames.
 """
 
 from __future__ import annotations

@@ -14,7 +14,7 @@ from typing import Any
 import pandas as pd
 import yaml
 
-from mrbench.runs import config_diff
+from mrbench.store.runs import config_diff
 
 
 class ReportError(ValueError):

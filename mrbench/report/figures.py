@@ -19,12 +19,12 @@ import pandas as pd
 from matplotlib.patches import Circle
 from omegaconf import OmegaConf
 
-from mrbench.palette import ROBOT_COLOURS
-from mrbench.picture import draw_corridor
 from mrbench.report.aggregate import Condition, Experiment, TrialData
 from mrbench.report.settings import settings
 from mrbench.report.stats import mean_band
 from mrbench.sim.arena import Arena
+from mrbench.view.palette import ROBOT_COLOURS
+from mrbench.view.picture import draw_corridor
 
 plt.rcParams["svg.hashsalt"] = "mrbench"  # the same runs give the same files
 

@@ -299,7 +299,7 @@ def _stage_section(exp: Experiment) -> list[str]:
 
 def _video(exp: Experiment, out: Path) -> dict[str, str]:
     """The longest late test run as longest_test_run.mp4 (mrbench video), and where from."""
-    from mrbench.video import load_run, write_video
+    from mrbench.view.video import load_run, write_video
 
     longest = figures.pick_runs(exp)[2]
     if longest is None:

@@ -200,7 +200,7 @@ class World:
 
 def images_of(worlds: list[World]) -> list[np.ndarray]:
     """Every robot's image in each world, (N, H, W) uint8 each: the ray-cast camera renders
-    all worlds in one call (the evaluation's 10 worlds step in lockstep)."""
+    all worlds in one call (an evaluation's train.eval_runs worlds step in lockstep)."""
     camera = worlds[0].camera if worlds else None
     same_size = len({len(w.agents) for w in worlds}) == 1
     if not (isinstance(camera, RaycastCamera) and same_size):  # worlds share one config

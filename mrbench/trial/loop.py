@@ -17,13 +17,13 @@ import pandas as pd
 import torch
 from omegaconf import DictConfig, OmegaConf
 
-from mrbench.curriculum import Stage, stages
-from mrbench.env import MultiRobotEnv
-from mrbench.evaluate import Evaluator, Trace
-from mrbench.heap import keep_freed_memory
+from mrbench.env.multi_robot import MultiRobotEnv
 from mrbench.learn.dqn import DQNAgent, Mode
 from mrbench.learn.group import LearnerGroup, update_all
-from mrbench.metrics import Overtakes, Window, speeds_of
+from mrbench.learn.heap import keep_freed_memory
+from mrbench.trial.curriculum import Stage, stages
+from mrbench.trial.evaluate import Evaluator, Trace
+from mrbench.trial.metrics import Overtakes, Window, speeds_of
 
 
 @dataclass
@@ -112,7 +112,7 @@ def setup(cfg: DictConfig) -> Trial:
     torch.manual_seed(cfg.seed)
     torch.use_deterministic_algorithms(True)
     torch.set_num_threads(int(cfg.threads))
-    keep_freed_memory()  # the update's buffers stay mapped: 18–27 % faster updates (heap.py)
+    keep_freed_memory()  # the update's buffers stay mapped: 18–27 % faster updates (learn/heap.py)
     env_seed, *agent_seeds = np.random.SeedSequence(cfg.seed).spawn(1 + len(agents))
     learners = {
         a: DQNAgent.from_config(cfg, np.random.default_rng(s))

@@ -22,9 +22,9 @@ import rerun as rr
 import rerun.blueprint as rrb
 from omegaconf import DictConfig
 
-from mrbench.palette import robot_rgb
 from mrbench.sim.arena import Arena, Box
 from mrbench.sim.kinematics import sensor_angles
+from mrbench.view.palette import robot_rgb
 
 APP_ID: Final = "mrbench"
 RECORDING: Final = "recording.rrd"

@@ -15,9 +15,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 from matplotlib.patches import Circle
 
-from mrbench.env import MultiRobotEnv
-from mrbench.palette import ROBOT_COLOURS
-from mrbench.picture import draw_corridor
+from mrbench.env.multi_robot import MultiRobotEnv
+from mrbench.view.palette import ROBOT_COLOURS
+from mrbench.view.picture import draw_corridor
 
 
 def _draw_robots(ax: plt.Axes, env: MultiRobotEnv, infos: dict[str, dict]) -> None:

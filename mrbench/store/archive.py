@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Final
 
 from mrbench.errors import ConfigError
-from mrbench.runs import TrialFolder, atomic_write
+from mrbench.store.runs import TrialFolder, atomic_write
 
 FILES: Final = ("config.yaml", "overrides.yaml", "meta.json", "train.csv", "eval.csv")
 FOLDERS: Final = ("trajectories",)

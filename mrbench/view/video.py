@@ -19,9 +19,9 @@ import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from mrbench.errors import ConfigError
-from mrbench.palette import robot_rgb
 from mrbench.sim.arena import Arena
 from mrbench.sim.raycast import RaycastCamera
+from mrbench.view.palette import robot_rgb
 
 PX_PER_M: Final[float] = 180.0  # arena panel scale
 CAMERA_SCALE: Final[int] = 5  # each camera pixel as a 5 × 5 block

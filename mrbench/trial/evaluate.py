@@ -13,9 +13,9 @@ from typing import Any, Final
 
 import numpy as np
 
-from mrbench.env import MultiRobotEnv, step_all
+from mrbench.env.multi_robot import MultiRobotEnv, step_all
 from mrbench.learn.dqn import DQNAgent
-from mrbench.metrics import Overtakes, speeds_of
+from mrbench.trial.metrics import Overtakes, speeds_of
 
 EVAL_ENTROPY: Final[int] = 0x5EED_E7A1  # root of every evaluation generator
 

@@ -141,7 +141,7 @@ def from_tensors(obj: Any) -> Any:
 
 
 def _git() -> dict[str, Any]:
-    root = Path(__file__).resolve().parent.parent
+    root = Path(__file__).resolve().parents[2]  # the checkout mrbench/ sits in
 
     def git(*args: str) -> str:
         out = subprocess.run(["git", *args], cwd=root, capture_output=True, text=True, check=False)

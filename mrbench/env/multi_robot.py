@@ -16,7 +16,8 @@ from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
 from mrbench.config import ConfigError, compose
-from mrbench.reward import Rewards, is_far, reward
+from mrbench.env.reward import Rewards, is_far, reward
+from mrbench.env.spaces import action_space_of, observation_space_of
 from mrbench.sim.arena import Arena
 from mrbench.sim.world import World, images_of
 
@@ -49,12 +50,13 @@ class MultiRobotEnv(ParallelEnv):
         self.agents: list[str] = []
         self.arena = Arena.from_config(cfg.arena)
         self.world = World(self.arena, cfg.robots, cfg.camera, names)
-        shape = (2, int(cfg.camera.height), int(cfg.camera.width))
-        self._obs_space = spaces.Box(0, 255, shape, np.uint8)
-        self._act_space = spaces.Discrete(len(cfg.robots.actions))
+        self._obs_space = observation_space_of(cfg)  # (FRAMES, H, W) uint8
+        self._act_space = action_space_of(cfg)
         self.rng = rng if rng is not None else np.random.default_rng()  # reset(seed) replaces it
         self.t = 0
-        self._images = np.zeros((len(names), *shape[1:]), np.uint8)  # (N, H, W) uint8
+        self._images = np.zeros(
+            (len(names), *self._obs_space.shape[1:]), np.uint8
+        )  # (N, H, W) uint8
         self._arc = np.zeros(len(names))  # wrapped s(x, y) of each robot
         self._travelled = np.zeros(len(names))  # unwrapped arc length since reset
 

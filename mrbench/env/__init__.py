@@ -1,0 +1,1 @@
+"""The multi-agent environment: the PettingZoo ParallelEnv, its reward and its spaces."""

@@ -1,0 +1,1 @@
+"""What users look at besides the report: rerun recordings, videos, arena pictures."""
