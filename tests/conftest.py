@@ -62,10 +62,17 @@ def world_at(cfg: DictConfig) -> Iterator:
 
 
 @pytest.fixture(scope="session")
-def tiny_runs(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A run store with the tiny experiment's sweep (4 complete trials with traces),
-    made once per test session; tests must not change it."""
+def tiny_sweep(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str]:
+    """`mrbench run -m +experiment=tiny` (4 complete trials with traces), run once per test
+    session in a folder of its own: that folder and the command's stdout. Tests must not
+    change it."""
     tmp = tmp_path_factory.mktemp("tiny")
     done = mrbench(tmp, "-m", *TINY)
     assert done.returncode == 0, done.stderr[-2000:]
-    return tmp / "runs"
+    return tmp, done.stdout
+
+
+@pytest.fixture(scope="session")
+def tiny_runs(tiny_sweep: tuple[Path, str]) -> Path:
+    """The tiny sweep's run store (4 complete trials with traces); tests must not change it."""
+    return tiny_sweep[0] / "runs"

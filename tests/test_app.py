@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -43,10 +44,11 @@ def test_the_paper_experiment_is_the_papers_sizes() -> None:
     assert [s.steps for s in cfg.curriculum.stages][:2] == [10_000, 6_000]
 
 
-def test_smoke_runs_every_trial_and_a_second_run_trains_nothing(tmp_path: Path) -> None:
-    first = mrbench(tmp_path, "-m", *TINY)
-    assert first.returncode == 0, first.stderr[-2000:]
-    folders = sorted((tmp_path / "runs" / "tiny").glob("*/seed=*"))
+def test_a_sweep_runs_every_trial_and_a_second_run_trains_nothing(
+    tiny_sweep: tuple[Path, str], tmp_path: Path
+) -> None:
+    store, stdout = tiny_sweep[0] / "runs", tiny_sweep[1]  # `mrbench run -m +experiment=tiny`
+    folders = sorted((store / "tiny").glob("*/seed=*"))
     assert len(folders) == 4
     for folder in folders:
         meta = TrialFolder(folder).meta()
@@ -60,13 +62,14 @@ def test_smoke_runs_every_trial_and_a_second_run_trains_nothing(tmp_path: Path) 
             "checkpoints",
         }
         assert [p.name for p in (folder / "checkpoints").iterdir()] == ["final.pt"]
-    assert first.stdout.count("complete") == 4
+    assert stdout.count("complete") == 4
     before = {f: csvs(f) for f in folders}
-    second = mrbench(tmp_path, "-m", *TINY)
+    second = mrbench(tmp_path, "-m", *TINY, runs=store)
     assert second.returncode == 0 and second.stdout.count("skipped") == 4
     assert {f: csvs(f) for f in folders} == before
 
 
+@pytest.mark.slow  # 3 trials; test_trial.py resumes in-process by default
 def test_a_killed_trial_resumes_bit_identically(tmp_path: Path) -> None:
     args = [*TINY, "train.steps=160", "curriculum=slow_first", "curriculum.scale=0.003"]
     whole = mrbench(tmp_path, *args, runs=tmp_path / "whole")
@@ -138,9 +141,16 @@ def test_a_locked_folder_is_reported_busy_and_left_alone(tmp_path: Path) -> None
     assert {p.name for p in folder.path.iterdir()} == {".lock"}
 
 
-def test_a_folder_of_another_config_is_refused(tmp_path: Path) -> None:
-    assert mrbench(tmp_path, *TINY).returncode == 0
-    (folder,) = (tmp_path / "runs" / "tiny").glob("*/seed=0")
+@pytest.fixture
+def store(tiny_runs: Path, tmp_path: Path) -> Path:
+    """A copy of the tiny sweep's run store in tmp_path/runs, where `mrbench run` of TINY
+    (seed 0, no curriculum) finds its trial complete."""
+    shutil.copytree(tiny_runs, tmp_path / "runs")
+    return tmp_path / "runs"
+
+
+def test_a_folder_of_another_config_is_refused(store: Path, tmp_path: Path) -> None:
+    (folder,) = (store / "tiny").glob("curriculum=none/seed=0")
     stored = folder / "config.yaml"
     stored.write_text(stored.read_text().replace("gamma: 0.95", "gamma: 0.9"))
     before = csvs(folder)
@@ -195,6 +205,7 @@ def test_bad_input_is_one_line_exit_2_and_nothing_under_runs(
     assert not (tmp_path / "runs").exists() and not (tmp_path / "outputs").exists()
 
 
+@pytest.mark.slow  # 3 trials; test_trial.py checks same seed → same tables in-process
 def test_same_seed_same_metrics_across_launchers_and_a_reused_worker(tmp_path: Path) -> None:
     # joblib with one worker runs both seeds in the same process, one after the other.
     joblib = mrbench(
@@ -240,10 +251,9 @@ def test_sigterm_marks_the_trial_interrupted_and_ls_tells_live_from_dead(tmp_pat
 
 
 def test_a_complete_trial_with_an_unreadable_meta_is_refused_not_retrained(
-    tmp_path: Path,
+    store: Path, tmp_path: Path
 ) -> None:
-    assert mrbench(tmp_path, *TINY).returncode == 0
-    (folder,) = (tmp_path / "runs" / "tiny").glob("*/seed=0")
+    (folder,) = (store / "tiny").glob("curriculum=none/seed=0")
     before = csvs(folder)
     (folder / "meta.json").write_text('{"status": "compl')  # truncated
     result = mrbench(tmp_path, *TINY)
