@@ -85,9 +85,10 @@ def test_view_web_prints_one_url_that_serves_the_viewer_on_loopback(tiny_runs: P
 def test_the_printed_url_loads_the_web_viewer_in_headless_chromium(
     tiny_runs: Path, tmp_path: Path
 ) -> None:
-    """The page and its wasm canvas come up from the printed URL. Not checked: that the
-    software rasterizer then draws the recording (on 2 busy cores it still showed rerun's
-    loading logo after 2 minutes)."""
+    """The printed URL opens the viewer with the recording drawn: each robot's colour
+    covers its disc in the arena view. Chromium has no GPU here, and since version 144 it
+    gives WebGL its software rasterizer (SwiftShader) only when asked
+    (`--enable-unsafe-swiftshader`); without it the page stays on rerun's loading logo."""
     webdriver = pytest.importorskip("selenium.webdriver")
     from selenium.webdriver.common.by import By
 
@@ -99,7 +100,8 @@ def test_the_printed_url_loads_the_web_viewer_in_headless_chromium(
     for flag in (
         "--headless",
         "--no-sandbox",
-        "--disable-gpu",
+        "--enable-unsafe-swiftshader",
+        "--use-angle=swiftshader",
         "--disable-quic",
         "--no-first-run",
         "--disable-background-networking",
@@ -118,14 +120,27 @@ def test_the_printed_url_loads_the_web_viewer_in_headless_chromium(
         browser = webdriver.Chrome(options=options, service=service)
         browser.set_page_load_timeout(120)
         browser.get(url)
-        deadline = time.monotonic() + 120
-        while time.monotonic() < deadline and not browser.find_elements(By.TAG_NAME, "canvas"):
-            time.sleep(1)
-        assert browser.find_elements(By.TAG_NAME, "canvas"), "the viewer drew no canvas"
-        browser.save_screenshot(str(tmp_path / "web.png"))
-        assert (tmp_path / "web.png").stat().st_size > 0
+        shot, drawn = tmp_path / "web.png", {}
+        deadline = time.monotonic() + 240  # measured: drawn 42 s after the page was asked for
+        while time.monotonic() < deadline:
+            time.sleep(5)
+            if not browser.find_elements(By.TAG_NAME, "canvas"):
+                continue
+            browser.save_screenshot(str(shot))
+            drawn = _colour_pixels(shot)
+            if min(drawn.values()) >= 200:
+                break
+        assert drawn and min(drawn.values()) >= 200, f"robots not drawn: {drawn} ({shot})"
     finally:
         if browser is not None:
             browser.quit()
         proc.terminate()
         proc.wait(timeout=30)
+
+
+def _colour_pixels(png: Path) -> dict[int, int]:
+    """How many pixels of the screenshot show each robot's colour (within 10 per channel)."""
+    import cv2
+
+    image = cv2.imread(str(png))[:, :, ::-1].astype(np.int16)  # (H, W, 3) RGB
+    return {i: int((np.abs(image - robot_rgb(i)).max(axis=-1) <= 10).sum()) for i in range(3)}
