@@ -70,7 +70,7 @@ class Overtakes:
 
 
 class Window:
-    """Training metrics over one window of steps (Fig. 6: collisions per 500 steps)."""
+    """Training metrics over one window of train.window steps (Fig. 6: collisions per window)."""
 
     def __init__(self, agents: tuple[str, ...] | list[str]) -> None:
         self.agents = list(agents)

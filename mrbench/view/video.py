@@ -1,7 +1,7 @@
 """`mrbench video`: one traced test run as an mp4 a user can play without a viewer.
 
 Each frame: the top-down arena with every robot's body, heading and trail so far, beside
-each robot's 48 × 27 camera image scaled up, a frame counter and the collisions marked
+each robot's camera image scaled up, a frame counter and the collisions marked
 where and when they happened. The traces keep poses only, so the images are rendered again
 from them with the ray-cast camera (the same pixels the robots saw with `camera=raycast`,
 99.97 % of them with `camera=pybullet`).
@@ -162,7 +162,7 @@ class Painter:
         return img
 
     def _cameras(self, img: np.ndarray, pose: np.ndarray) -> None:
-        images = self.camera.images(pose)  # (N, 27, 48) uint8, row 0 at the top
+        images = self.camera.images(pose)  # (N, H, W) uint8, row 0 at the top
         (w, h), x0 = self.cam_size, self.arena_size[0] + MARGIN
         for i, (name, image) in enumerate(zip(self.test.agents, images, strict=True)):
             y0 = MARGIN + i * (h + self.label_h)
