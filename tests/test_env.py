@@ -130,3 +130,21 @@ def test_bad_mode_and_unknown_agent_are_refused() -> None:
         make_env(mode="eval")
     with pytest.raises(ConfigError, match=r"robots\.agents has slow, fast_1, fast_2"):
         make_env(agents=["fast_3"])
+
+
+def test_the_learner_takes_the_frame_stack_the_env_gives_at_any_camera_size() -> None:
+    import torch
+
+    from mrbench.config import compose
+    from mrbench.env.spaces import FRAMES
+    from mrbench.learn.dqn import DQNAgent, Mode
+
+    overrides = ["camera.width=64", "camera.height=36", "agent.replay_capacity=100"]
+    env = make_env(overrides, mode="test")
+    obs, _ = env.reset(seed=0)
+    assert env.observation_space("slow").shape == (FRAMES, 36, 64) == obs["slow"].shape
+    torch.manual_seed(0)
+    agent = DQNAgent.from_config(compose(overrides), np.random.default_rng(0))
+    assert agent.replay.frames.shape[1:] == (36, 64)
+    assert 0 <= agent.act(obs["slow"], Mode.GREEDY) < env.action_space("slow").n
+    env.close()
