@@ -272,7 +272,7 @@ def _draw_run(
 def trajectories(exp: Experiment, out: Path) -> dict[str, str]:
     """Fig. 7 (an overtake, every 20 steps) and Fig. 8 (a robot–robot collision, every 10)."""
     overtake, hit, _ = pick_runs(exp)
-    fig, axes = plt.subplots(1, 2, figsize=(13, 4.6), constrained_layout=True)
+    fig, axes = plt.subplots(1, 2, figsize=(13, 5.6), constrained_layout=True)
     chosen = {}
     first = (
         "Fig. 7-style: an overtake"
@@ -290,9 +290,8 @@ def trajectories(exp: Experiment, out: Path) -> dict[str, str]:
         trial, k, j, _, data = pick
         _draw_run(ax, trial, data, j, every, last)
         tail = "" if last is None else f", last {last} steps"
-        ax.set_title(
-            f"{what}\n{trial.name}, evaluation {k}, run {j}; every {every} steps{tail}", fontsize=9
-        )
+        where = f"{trial.name}, evaluation {k}, run {j}"
+        ax.set_title(f"{what}\n{where}\nevery {every} steps{tail}", fontsize=9)  # fits the axes
         chosen[what] = f"{trial.name}, evaluation {k}, test run {j}"
     _save(fig, out, "trajectory", svg=False)
     return chosen
