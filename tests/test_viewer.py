@@ -48,10 +48,10 @@ def test_the_layouts_first_frame_draws_the_robots_and_their_cameras(
     arena, side = image[:, : int(width * 0.66)], image[:, int(width * 0.66) :]
     for i in range(3):  # every robot's body is drawn in the arena view
         close = np.abs(arena - np.array(robot_rgb(i))).max(axis=2) < 30
-        assert close.sum() > 50, f"robot {i} not drawn"
+        assert close.sum() > 50, f"robot {i} not drawn (see {shot}; rerun: {done.stderr[-500:]})"
     # the camera views show images: road pixels (255) fill part of the side column
     white = (side.min(axis=2) > 245).sum()
-    assert white > 0.02 * side.shape[0] * side.shape[1]
+    assert white > 0.02 * side.shape[0] * side.shape[1], f"no camera images (see {shot})"
 
 
 def test_view_web_prints_one_url_that_serves_the_viewer_on_loopback(tiny_runs: Path) -> None:
