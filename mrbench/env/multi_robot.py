@@ -54,9 +54,8 @@ class MultiRobotEnv(ParallelEnv):
         self._act_space = action_space_of(cfg)
         self.rng = rng if rng is not None else np.random.default_rng()  # reset(seed) replaces it
         self.t = 0
-        self._images = np.zeros(
-            (len(names), *self._obs_space.shape[1:]), np.uint8
-        )  # (N, H, W) uint8
+        frame = self._obs_space.shape[1:]  # (H, W)
+        self._images = np.zeros((len(names), *frame), np.uint8)  # (N, H, W) uint8
         self._arc = np.zeros(len(names))  # wrapped s(x, y) of each robot
         self._travelled = np.zeros(len(names))  # unwrapped arc length since reset
 
