@@ -21,9 +21,8 @@ RESULTS: Final = "mrbench_results.jsonl"
 EXIT_CODES: Final = {"failed": 1, "refused": 2, "busy": 3, "interrupted": 130}
 
 
-STEP_WEIGHT: Final[float] = (
-    0.1  # an environment step's cost in updates (bench: ≈ 4.5 against ≈ 42 ms)
-)
+# An environment step's cost in updates, for the ETA only (bench: ≈ 4.5 against ≈ 42 ms).
+STEP_WEIGHT: Final[float] = 0.1
 
 
 class Progress:

@@ -77,19 +77,11 @@ class Evaluator:
         """Evaluation k: every test run to its end; one row per run, and the whole runs
         step by step when `trace` (for trajectories and recordings)."""
         obs, last, rows, counters = [], [], [], []
-        env0 = self.envs[0]
-        shape = env0.observation_space(self.present[0]).shape[1:]
-        traced = (
-            Trace.empty(
-                self.present,
-                len(self.envs),
-                env0.max_steps,
-                len(env0.world.sensor_angles),
-                shape,
-            )
-            if trace
-            else None
-        )
+        env0, traced = self.envs[0], None
+        if trace:
+            frame = env0.observation_space(self.present[0]).shape[1:]  # (H, W)
+            sensors = len(env0.world.sensor_angles)
+            traced = Trace.empty(self.present, len(self.envs), env0.max_steps, sensors, frame)
         for j, env in enumerate(self.envs):
             o, infos = env.reset(seed=eval_seed(k, j))
             counter = Overtakes(self.speeds, self.length)
