@@ -3,180 +3,23 @@
 `main` is a plain `@hydra.main`, so every Hydra flag works (`-m`, `--cfg job`, `--info`,
 `hydra/launcher=…`). Before Hydra starts, `mrbench.precheck` composes every trial the
 command would launch, so bad input is one line and exit code 2 before anything is written.
+Torch and the simulator load only once a trial runs (`mrbench.job`), so `mrbench run
+--help` and `--cfg job` answer at once.
 """
 
 from __future__ import annotations
 
 import os
-import signal
-import sys
-import threading
-import time
-import traceback
-import uuid
 from pathlib import Path
-from typing import Any
 
 import hydra
-import pandas as pd
 from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
 from mrbench.config import CONF_DIR, ConfigError, validate
-from mrbench.machine import choose_precision, cpu_info
 from mrbench.precheck import task_overrides
-from mrbench.store.progress import Progress, append_result
-from mrbench.store.runs import (
-    Busy,
-    CheckpointError,
-    ConfigMismatch,
-    MetaError,
-    TrialFolder,
-    now,
-    trial_dir,
-)
-from mrbench.trial import loop as trial_lib
-from mrbench.view.record import Recorder
-
-# --- inside Hydra: one trial ------------------------------------------------------------
-
-
-class StoreHook(trial_lib.Hook):
-    """Checkpoints, tables and the recording into the trial folder; progress on the terminal."""
-
-    def __init__(
-        self, folder: TrialFolder, cfg: DictConfig, progress: Progress, recorder: Recorder | None
-    ) -> None:
-        self.folder, self.cfg, self.progress, self.recorder = folder, cfg, progress, recorder
-
-    def on_stage(self, trial: trial_lib.Trial) -> None:
-        if self.recorder is not None and trial.stage_step == 0:  # not again on a resume
-            self.recorder.on_stage(
-                trial.env_step, list(trial.stage.present), trial.obs, trial.infos
-            )
-
-    def on_step(self, trial: trial_lib.Trial, actions: dict, infos: dict) -> None:
-        self.progress.update(trial.env_step)
-        if self.recorder is not None:
-            self.recorder.on_step(trial.env_step, list(trial.stage.present), trial.obs, infos)
-
-    def on_window(self, trial: trial_lib.Trial, row: dict) -> None:
-        if self.recorder is not None:
-            self.recorder.on_window(trial.env_step, row)
-
-    def on_eval(self, trial: trial_lib.Trial, rows: list, trace: Any) -> None:
-        self.progress.evaluated()
-        if trace is not None:
-            self.folder.write_trace(trial.evaluations - 1, trace)
-            if self.recorder is not None:
-                self.recorder.on_eval(trial.evaluations - 1, trace)
-
-    def on_checkpoint(self, trial: trial_lib.Trial) -> None:
-        if trial.env_step % self.cfg.run.checkpoint_every:
-            return
-        if self.recorder is not None:
-            self.recorder.close()  # the part up to here is on disk before the checkpoint is
-        self.folder.save_checkpoint(trial.state_dict(), trial.env_step)
-        self.folder.write_tables(trial.train_rows, trial.eval_rows)
-        self.folder.write_meta(steps_done=trial.env_step)
-        if self.recorder is not None:
-            self.recorder.start(trial.env_step)
-
-
-def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
-    """Run (or skip, or resume) the trial of `cfg` in its folder; never raises for the
-    trial's own failure: the result says `complete`, `skipped`, `busy`, `failed` or `refused`."""
-    folder = TrialFolder(trial_dir(cfg, overrides))
-    result: dict[str, Any] = {"trial": str(folder.path), "status": "failed"}
-    started = time.monotonic()
-    try:
-        if not cfg.run.fresh:
-            folder.check_config(cfg)
-        with folder.lock():
-            if cfg.run.fresh:
-                folder.clear()
-            if folder.meta().get("status") == "complete":
-                return _summary(folder, result | {"status": "skipped"})
-            folder.write_config(cfg, overrides)
-            state = folder.load_checkpoint(warn=_warn)
-            total = trial_lib.total_steps(cfg)
-            folder.start_meta(cfg, total)
-            name = folder.path.relative_to(cfg.run.dir).as_posix()
-            progress = Progress(
-                name,
-                total,
-                float(cfg.run.progress_every),
-                (state or {}).get("env_step", 0),
-                trial_lib.update_schedule(cfg),
-                trial_lib.evaluation_steps(cfg),
-                "precision {} ({})".format(
-                    *choose_precision(str(cfg.agent.precision), str(cfg.device), cpu_info())
-                ),
-            )
-            recorder = None
-            if cfg.run.record_every:
-                trial_id = str(uuid.uuid5(uuid.NAMESPACE_URL, f"mrbench/{name}"))  # same on resume
-                recorder = Recorder(folder.path, cfg, trial_id)
-                recorder.start((state or {}).get("env_step", 0))
-            hook = StoreHook(folder, cfg, progress, recorder)
-            main_thread = threading.current_thread() is threading.main_thread()
-            previous = signal.signal(signal.SIGTERM, _interrupt) if main_thread else None
-            try:
-                outcome = trial_lib.run(cfg, hook, resume=state)
-            except Exception as err:
-                error = f"{type(err).__name__}: {err}".splitlines()[0]
-                folder.write_meta(
-                    status="failed", ended=now(), error=error, traceback=traceback.format_exc()
-                )
-                return result | {"error": error, "wall_s": time.monotonic() - started}
-            except KeyboardInterrupt:
-                folder.write_meta(status="interrupted", ended=now())
-                raise
-            finally:
-                if main_thread:
-                    signal.signal(signal.SIGTERM, previous)
-            folder.write_tables(outcome.train.to_dict("records"), outcome.evals.to_dict("records"))
-            folder.finish(outcome.learners)
-            if recorder is not None:
-                recorder.finish()
-            folder.write_meta(status="complete", ended=now(), steps_done=total)
-            return _summary(
-                folder, result | {"status": "complete", "wall_s": time.monotonic() - started}
-            )
-    except Busy as err:
-        return result | {"status": "busy", "error": str(err)}
-    except (ConfigMismatch, ConfigError, MetaError) as err:
-        return result | {"status": "refused", "error": str(err)}
-    except OSError as err:  # the folder cannot be made or written
-        return result | {"error": f"{type(err).__name__}: {err}"}
-    except CheckpointError as err:
-        folder.write_meta(status="failed", ended=now(), error=str(err))
-        return result | {"error": f"{err} (add run.fresh=true to start over)"}
-
-
-def _summary(folder: TrialFolder, result: dict[str, Any]) -> dict[str, Any]:
-    """Add the final mean test-run steps and the last window's collisions from the CSVs."""
-    try:
-        evals = pd.read_csv(folder.path / "eval.csv")
-        train = pd.read_csv(folder.path / "train.csv")
-    except (FileNotFoundError, pd.errors.EmptyDataError):
-        return result
-    if len(evals):
-        result["final_test_steps"] = float(
-            evals[evals["eval"] == evals["eval"].max()]["steps"].mean()
-        )
-    if len(train):
-        result["last_collisions"] = int(train.iloc[-1]["wall"] + train.iloc[-1]["robot"])
-    return result
-
-
-def _interrupt(signum: int, frame: Any) -> None:
-    raise KeyboardInterrupt(f"signal {signum}")
-
-
-def _warn(message: str) -> None:
-    print(f"mrbench: warning: {message}", file=sys.stderr)
+from mrbench.store.progress import append_result
 
 
 @hydra.main(config_path=str(CONF_DIR), config_name="config", version_base=None)
@@ -194,4 +37,6 @@ def main(cfg: DictConfig) -> None:
         )
         return
     OmegaConf.set_readonly(cfg, True)
+    from mrbench.job import execute  # torch, the simulator: only now
+
     append_result(results, execute(cfg, overrides))

@@ -250,6 +250,10 @@ def bench(
         Path | None, typer.Option("--json", help="also write the results as JSON")
     ] = None,
     steps: Annotated[int, typer.Option(help="steps of each short trial")] = 150,
+    archive: Annotated[
+        Path,
+        typer.Option(help="archived trials (mrbench archive): their test-run lengths and times"),
+    ] = Path("results"),
 ) -> None:
     """Measure update, acting, evaluation, camera, short trials; project the paper's cost."""
     import json
@@ -258,7 +262,7 @@ def bench(
     from mrbench.bench import table
 
     try:
-        results = run_bench(steps, overrides or [])
+        results = run_bench(steps, overrides or [], archive)
     except ConfigError as err:
         raise fail(str(err)) from None
     typer.echo(table(results))

@@ -6,6 +6,7 @@ import json
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -20,6 +21,9 @@ KEYS = {
     "camera",
     "trial_steps_per_s",
     "peak_rss_mb",
+    "cli_s",
+    "measured_floor_ratio",
+    "test_run_steps",
     "projected_full_experiment_s",
     "trial_updates",
     "trial_floor_s",
@@ -63,7 +67,7 @@ def test_a_bad_override_or_an_absent_gpu_is_a_clear_error() -> None:
 
 
 def test_a_trials_updates_are_counted_by_hand() -> None:
-    from mrbench.bench import floor_seconds, trial_updates
+    from mrbench.bench.project import floor_seconds, trial_updates
 
     none = compose(["+experiment=curriculum", "curriculum=none"])
     # three robots learn for 30,000 steps, each after its 500 warm-up steps
@@ -77,7 +81,56 @@ def test_a_trials_updates_are_counted_by_hand() -> None:
 
 
 def test_the_bench_measures_each_team_a_paper_stage_runs_with() -> None:
-    from mrbench.bench import casts, paper_jobs
+    from mrbench.bench.project import casts, paper_jobs
 
     # slow_first's first stage: the slow robot alone; every other stage: all three
     assert casts(paper_jobs([])) == [["slow"], ["slow", "fast_1", "fast_2"]]
+
+
+def _archived_trial(root: Path, cfg: Any, seed: int, steps: list[int], **meta: Any) -> Path:
+    """A folder as `mrbench archive` leaves it: config.yaml, meta.json, eval.csv."""
+    from omegaconf import OmegaConf
+
+    from mrbench.store.runs import stored_config
+
+    folder = root / "curriculum" / f"curriculum={cfg.curriculum.name}" / f"seed={seed}"
+    folder.mkdir(parents=True)
+    OmegaConf.save(OmegaConf.create(stored_config(cfg)), folder / "config.yaml")
+    rows = "".join(f"{k},{s}\n" for k, s in enumerate(steps))
+    (folder / "eval.csv").write_text("eval,steps\n" + rows)
+    base = {"status": "complete", "resumed": None, "precision": "fp32"}
+    (folder / "meta.json").write_text(json.dumps(base | meta))
+    return folder
+
+
+def test_the_projection_takes_the_archives_test_runs_and_times_by_hand(tmp_path: Path) -> None:
+    from mrbench.bench.project import project
+    from mrbench.machine import cpu_info
+
+    none = compose(["+experiment=curriculum", "curriculum=none"])
+    hour = {"started": "2026-12-16T22:00:00+00:00", "ended": "2026-12-16T23:00:00+00:00"}
+    here = {"cpu": cpu_info(), **hour}
+    _archived_trial(tmp_path, none, 0, [100, 300], **here)  # test runs of 200 steps
+    _archived_trial(tmp_path, none, 1, [200], **here, resumed="2026-12-16T22:30:00+00:00")
+    _archived_trial(tmp_path, none, 2, [200], **hour, cpu={"model": "elsewhere"})
+    other = compose(["+experiment=curriculum", "curriculum=none", "arena.outer_width=2.5"])
+    _archived_trial(tmp_path, other, 3, [500], **here)  # another arena: not this experiment
+    results = {
+        "matmul_peak_gflops_per_core": {"fp32": 40.0, "bf16": 80.0},
+        "update_gflop": 1.0,
+        "trial_steps_per_s_all_cores": {"3_robots": 10.0, "3_robots_updates": 5.0}
+        | {"eval_ms_per_test_step": 2.0},
+    }
+    out = project(results, 2, [none, none], tmp_path)
+    assert out["archived_trials"]["none"] == 3
+    assert out["test_run_steps"]["none"] == 200  # (100 + 300 + 200 + 200) / 4
+    # 30,000 steps × (0.1 s + 3 updates × (0.2 − 0.1) / 3 s) + 60 evaluations × 10 × 200 × 2 ms
+    assert out["projected_trial_s"]["none"] == pytest.approx(6_000 + 240)
+    assert out["projected_trial_worst_s"]["none"] == pytest.approx(6_000 + 600)
+    assert out["projected_full_experiment_s"] == pytest.approx(6_240)  # 2 trials, 2 cores
+    floor = 88_500 * 1.0 / 40.0
+    assert out["trial_floor_s"]["none"] == floor
+    assert out["measured_trial_s"]["none"] == [3600.0]  # seed 0 only: one go, this CPU
+    assert out["measured_floor_ratio"]["none"] == pytest.approx(3600 / floor)
+    empty = project(results, 2, [none], tmp_path / "none")
+    assert empty["test_run_steps"]["none"] == 500 and empty["measured_trial_s"]["none"] == []

@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
+from mrbench.bench.measure import CLI_COMMANDS
 from mrbench.cli import app
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -52,3 +53,22 @@ def test_bad_input_is_one_line_exit_2_and_writes_nothing(
     assert len(lines) == 1 and named in lines[0], proc.stderr
     assert "Traceback" not in proc.stderr
     assert not out.exists()
+
+
+@pytest.mark.parametrize("args", [list(a) for a in CLI_COMMANDS])
+def test_help_refusals_and_ls_load_no_heavy_library(args: list[str], tmp_path: Path) -> None:
+    """What answers at once must not import torch, the simulator, rerun or matplotlib
+    (their import alone takes seconds); the bench times these same commands."""
+    code = (
+        "import sys; from typer.testing import CliRunner; from mrbench.cli import app; "
+        "r = CliRunner().invoke(app, sys.argv[1:]); "
+        "print(r.exit_code, sorted(m for m in ('torch', 'pybullet', 'rerun', 'matplotlib', "
+        "'cv2') if m in sys.modules))"
+    )
+    (tmp_path / "runs").mkdir()  # `ls` lists an empty store
+    proc = subprocess.run(
+        [sys.executable, "-c", code, *args], cwd=tmp_path, capture_output=True, text=True
+    )
+    code_, heavy = proc.stdout.strip().split(" ", 1)
+    assert heavy == "[]", (args, heavy)
+    assert int(code_) == (2 if "agent.gamma=abc" in args else 0), proc.stdout

@@ -1,10 +1,9 @@
-"""`mrbench bench`: what the paper experiment costs on this machine, measured on the real code.
+"""`mrbench bench`'s measurements, taken on the real code.
 
 Every number comes from the modules a trial uses (the Q-network, the learner's update, the
 evaluator, the world's camera), timed with `threads` (1) torch threads per process, as each
-trial runs under the joblib launcher, alone and with every core running one. The
-projection multiplies the all-cores rates by the experiment's real step, update and
-evaluation counts.
+trial runs under the joblib launcher, alone and with every core running one.
+`project` turns them into the paper experiment's cost.
 """
 
 from __future__ import annotations
@@ -15,12 +14,14 @@ import resource
 import time
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 import torch
 from torch.utils.flop_counter import FlopCounterMode
 
+from mrbench.bench.project import casts, paper_jobs, project
 from mrbench.config import CAMERA_BACKENDS, compose
 from mrbench.env.multi_robot import MultiRobotEnv
 from mrbench.env.spaces import observation_space_of
@@ -29,9 +30,8 @@ from mrbench.learn.group import LearnerGroup, update_all
 from mrbench.learn.heap import keep_freed_memory
 from mrbench.machine import choose_precision, cpu_info
 from mrbench.sim.world import images_of
-from mrbench.trial.curriculum import stages
 from mrbench.trial.evaluate import Evaluator
-from mrbench.trial.loop import evaluation_steps, together, update_schedule
+from mrbench.trial.loop import together
 
 
 def _time(
@@ -90,9 +90,14 @@ def update_flops(cfg: Any) -> float:
     return counter.get_total_flops()
 
 
-def bench(steps: int = 150, overrides: list[str] | tuple[str, ...] = ()) -> dict[str, Any]:
+def bench(
+    steps: int = 150,
+    overrides: list[str] | tuple[str, ...] = (),
+    archive: Path | None = None,
+) -> dict[str, Any]:
     """Every measurement, on the config `overrides` compose (e.g. device=cuda);
-    `steps` sets the length of the short trials."""
+    `steps` sets the length of the short trials; `archive` (e.g. results/) holds trials
+    of the paper experiment already run, for its test-run lengths and measured times."""
 
     def conf(*extra: str) -> Any:
         return compose([*overrides, *extra])
@@ -166,42 +171,28 @@ def bench(steps: int = 150, overrides: list[str] | tuple[str, ...] = ()) -> dict
     # every core at once (as the joblib launcher runs trials), and one trial on two threads
     jobs = paper_jobs(list(overrides))
     teams = casts(jobs)
-    results["trial_steps_per_s"] = trial_rates(list(overrides), steps, 1, teams)
+    # in the precision the paper experiment runs in (its config pins one)
+    trial_conf = [o for o in overrides if not o.startswith("agent.precision=")]
+    trial_conf.append(f"agent.precision={jobs[0].agent.precision}")
+    results["trial_steps_per_s"] = trial_rates(trial_conf, steps, 1, teams)
     with ProcessPoolExecutor(cores, mp_context=multiprocessing.get_context("spawn")) as pool:
-        futures = [pool.submit(trial_rates, list(overrides), steps, 1, teams) for _ in range(cores)]
+        futures = [pool.submit(trial_rates, trial_conf, steps, 1, teams) for _ in range(cores)]
         parallel = [future.result() for future in futures]
     results["trial_steps_per_s_all_cores"] = {
         key: float(np.mean([p[key] for p in parallel])) for key in parallel[0]
     }
     everyone = f"{len(teams[-1])}_robots_updates"
-    one = trial_rates(list(overrides), steps, cores, teams[-1:], [everyone])
+    one = trial_rates(trial_conf, steps, cores, teams[-1:], [everyone])
     torch.set_num_threads(int(full.threads))
     results["launch"] = {
         f"1_process_x_{cores}_threads_steps_per_s": one[everyone],
         f"{cores}_processes_x_1_thread_steps_per_s": sum(p[everyone] for p in parallel),
         "note": "three-robot training steps with updates per second, the whole machine",
     }
+    results["cli_s"] = cli_seconds()
     results["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    results.update(project(results, cores, jobs))
+    results.update(project(results, cores, jobs, archive))
     return results
-
-
-def paper_jobs(overrides: list[str]) -> list[Any]:
-    """The composed configs of the trials `mrbench run +experiment=curriculum` launches."""
-    from mrbench.precheck import expand
-
-    return [compose(j) for j in expand([*overrides, "+experiment=curriculum"], multirun=False)]
-
-
-def casts(jobs: list[Any]) -> list[list[str]]:
-    """Each set of robots some stage of `jobs` runs with, fewest first (the curriculum's
-    first stage alone, then all of them)."""
-    found = {
-        tuple(stage.present)
-        for c in jobs
-        for stage in stages(c.curriculum, list(c.robots.agents), int(c.train.steps))
-    }
-    return [list(team) for team in sorted(found, key=len)]
 
 
 def trial_rates(
@@ -234,6 +225,36 @@ def trial_rates(
         )
         evaluator.close()
     return rates
+
+
+# what a user types and expects at once: help, a refusal, the store's listing
+CLI_COMMANDS: tuple[tuple[str, ...], ...] = (
+    ("--help",),
+    ("run", "--help"),
+    ("run", "agent.gamma=abc"),
+    ("ls",),
+    ("report", "--help"),
+    ("view", "--help"),
+)
+
+
+def cli_seconds(repeat: int = 3) -> dict[str, float]:
+    """Wall seconds of each of CLI_COMMANDS in a fresh interpreter, the best of `repeat`
+    (the interpreter's start and every import included, as a user waits for them)."""
+    import subprocess
+    import sys
+
+    seconds = {}
+    for args in CLI_COMMANDS:
+        best = float("inf")
+        for _ in range(repeat):
+            start = time.perf_counter()
+            subprocess.run(
+                [sys.executable, "-m", "mrbench.cli", *args], capture_output=True, check=False
+            )
+            best = min(best, time.perf_counter() - start)
+        seconds["mrbench " + " ".join(args)] = best
+    return seconds
 
 
 def _camera(cfg: Any) -> dict[str, float]:
@@ -277,128 +298,3 @@ def _steps_per_s(cfg: Any, present: list[str], learn: bool, steps: int) -> float
         obs = nxt
     env.close()
     return steps / (time.perf_counter() - start)
-
-
-def trial_seconds(c: Any, rates: dict[str, float], test_step_s: float) -> float:
-    """One trial of config `c` at the measured rates."""
-    seconds = 0.0
-    for stage in stages(c.curriculum, list(c.robots.agents), int(c.train.steps)):
-        n = len(stage.present)  # a team `casts` measured
-        step_s = 1 / rates[f"{n}_robots"]
-        update_s = (1 / rates[f"{n}_robots_updates"] - step_s) / n  # one robot's update
-        seconds += stage.steps * (step_s + update_s * len(stage.learning))
-    # evaluations: assume learned policies survive the whole test run (the costly case)
-    runs, steps = int(c.train.eval_runs), int(c.test.max_steps)
-    return seconds + len(evaluation_steps(c)) * runs * steps * test_step_s
-
-
-def trial_updates(c: Any) -> int:
-    """DQN updates in one trial of config `c`: one per learning robot and step, after each
-    robot's first `agent.warmup` learning steps."""
-    return int(update_schedule(c)[-1])
-
-
-def floor_seconds(updates: int, gflop: float, peaks: dict[str, float], precision: str) -> float:
-    """A trial's compute floor: its updates at the measured matmul peak of their precision.
-    Under bf16 the online network's forward and backward (≈ 2/3 of an update's FLOPs) run
-    in bf16, the target forward (≈ 1/3) in fp32."""
-    if precision == "bf16":
-        per_update = gflop * (2 / 3 / peaks["bf16"] + 1 / 3 / peaks["fp32"])
-    else:
-        per_update = gflop / peaks["fp32"]
-    return updates * per_update
-
-
-def project(results: dict[str, Any], cores: int, jobs: list[Any]) -> dict[str, Any]:
-    """The paper experiment's wall time from the measured rates and its real job list."""
-    rates = results["trial_steps_per_s_all_cores"]  # every core busy, as under joblib
-    test_step_s = rates["eval_ms_per_test_step"] / 1e3
-    per_job = [(str(c.curriculum.name), trial_seconds(c, rates, test_step_s)) for c in jobs]
-    per_trial = dict(per_job)
-    total = sum(s for _, s in per_job) / cores  # joblib: one trial per core
-    peaks, precision = results["matmul_peak_gflops_per_core"], results["cpu"]["precision"]
-    floors = {
-        str(c.curriculum.name): floor_seconds(
-            trial_updates(c), results["update_gflop"], peaks, precision
-        )
-        for c in jobs
-    }
-    return {
-        "projected_trial_s": per_trial,
-        "trial_updates": {str(c.curriculum.name): trial_updates(c) for c in jobs},
-        "trial_floor_s": floors,
-        "floor_ratio": {k: per_trial[k] / floors[k] for k in floors},
-        "projected_full_experiment_s": total,
-        "assumptions": (
-            f"{len(jobs)} trials on {cores} processes of one thread (joblib), perfectly packed; "
-            f"rates measured with {cores} short trials running at once; every test run lasts "
-            f"the full {int(jobs[0].test.max_steps)} steps; update cost = measured difference "
-            "between short trials with and without updates; measured on this machine now"
-        ),
-    }
-
-
-def table(results: dict[str, Any]) -> str:
-    """The terminal view of `bench`'s results."""
-    u = results["update"]
-    info = results["cpu"]
-    lines = [
-        f"cpu: {info['model']} (AMX bf16: {info['amx_bf16']}, AVX-512 BF16: "
-        f"{info['avx512_bf16']}); device={results['device']}",
-        f"agent.precision={info.get('requested', info['precision'])} takes {info['precision']}: "
-        f"{info.get('why', '')}",
-        f"matmul peak per core: fp32 {results['matmul_peak_gflops_per_core']['fp32']:.0f} GFLOP/s, "
-        f"bf16 {results['matmul_peak_gflops_per_core']['bf16']:.0f} GFLOP/s",
-        f"DQN update ({results['update_gflop']:.2f} GFLOP):",
-    ]
-    for name, row in u.items():
-        lines.append(
-            f"  {name:15s} {row['ms']:7.2f} ms  {row['gflops']:6.1f} GFLOP/s  "
-            f"{100 * row['of_peak']:5.1f} % of peak  ×{row['speedup_vs_fp32']:.2f} vs fp32"
-        )
-    greedy = ", ".join(
-        f"batch {k.removeprefix('batch_')} {ms:.2f} ms"
-        for k, ms in results["greedy_forward_ms"].items()
-    )
-    lines.append(f"greedy forward: {greedy}")
-    e = results["evaluation"]
-    lines.append(
-        f"one evaluation (10 test runs, {e['test_run_steps']} steps): {e['seconds']:.1f} s"
-    )
-    for name, c in results["camera"].items():
-        lines.append(
-            f"camera {name:8s}: {c['images_per_s']:6.0f} images/s "
-            f"(×{c['speedup_vs_pybullet']:.1f}), "
-            f"10 worlds at once {c['images_per_s_10_worlds']:6.0f} images/s "
-            f"(×{c['speedup_vs_pybullet_10_worlds']:.1f}); env step {c['ms_per_env_step']:.2f} ms"
-        )
-    alone, busy = results["trial_steps_per_s"], results["trial_steps_per_s_all_cores"]
-    lines.append(f"short trials (one process alone / one of {results['cores']} at once):")
-    for name, rate in alone.items():
-        unit = "ms per test-run step" if name.startswith("eval") else "steps/s"
-        lines.append(f"  {name:22s} {rate:8.2f} / {busy[name]:8.2f} {unit}")
-    launch = results["launch"]
-    lines.append(
-        "three-robot training steps/s of the whole machine: "
-        + ", ".join(
-            f"{k.removesuffix('_steps_per_s')} {v:.1f}" for k, v in launch.items() if k != "note"
-        )
-    )
-    lines.append(
-        f"peak RSS (3 full replay memories, 10 test worlds): {results['peak_rss_mb']:.0f} MB"
-    )
-    for name, s in results["projected_trial_s"].items():
-        floor = results.get("trial_floor_s", {}).get(name)
-        extra = (
-            f"; floor {floor / 60:.0f} min ({results['trial_updates'][name]:,} updates at the "
-            f"matmul peak), floor_ratio {s / floor:.2f}"
-            if floor
-            else ""
-        )
-        lines.append(f"projected trial ({name}): {s / 60:.0f} min{extra}")
-    lines.append(
-        f"projected_full_experiment_s: {results['projected_full_experiment_s']:.0f} "
-        f"({results['projected_full_experiment_s'] / 3600:.1f} h)"
-    )
-    lines.append(f"assumptions: {results['assumptions']}")
-    return "\n".join(lines)

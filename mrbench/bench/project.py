@@ -1,0 +1,170 @@
+"""The paper experiment's cost from the bench's measured rates: its real job list, each
+trial's steps, updates and evaluations, its compute floor, and what archived trials of the
+same experiment measured (how long their test runs lasted, how long they took here)."""
+
+from __future__ import annotations
+
+import csv
+import datetime as dt
+import statistics
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+from mrbench.config import compose
+from mrbench.machine import choose_precision, cpu_info
+from mrbench.store.runs import TrialFolder, config_diff, stored_config
+from mrbench.trial.curriculum import stages
+from mrbench.trial.loop import evaluation_steps, update_schedule
+
+# keys that change how fast a trial runs, not what its test runs do
+NOT_THE_EXPERIMENT = {"seed", "agent.precision", "device", "threads"}
+
+
+def paper_jobs(overrides: list[str]) -> list[Any]:
+    """The composed configs of the trials `mrbench run +experiment=curriculum` launches."""
+    from mrbench.precheck import expand
+
+    return [compose(j) for j in expand([*overrides, "+experiment=curriculum"], multirun=False)]
+
+
+def casts(jobs: list[Any]) -> list[list[str]]:
+    """Each set of robots some stage of `jobs` runs with, fewest first (the curriculum's
+    first stage alone, then all of them)."""
+    found = {
+        tuple(stage.present)
+        for c in jobs
+        for stage in stages(c.curriculum, list(c.robots.agents), int(c.train.steps))
+    }
+    return [list(team) for team in sorted(found, key=len)]
+
+
+def trial_seconds(
+    c: Any, rates: dict[str, float], test_step_s: float, test_run_steps: float
+) -> float:
+    """One trial of config `c` at the measured rates, its test runs lasting
+    `test_run_steps` steps on average."""
+    seconds = 0.0
+    for stage in stages(c.curriculum, list(c.robots.agents), int(c.train.steps)):
+        n = len(stage.present)  # a team `casts` measured
+        step_s = 1 / rates[f"{n}_robots"]
+        update_s = (1 / rates[f"{n}_robots_updates"] - step_s) / n  # one robot's update
+        seconds += stage.steps * (step_s + update_s * len(stage.learning))
+    runs = int(c.train.eval_runs)
+    return seconds + len(evaluation_steps(c)) * runs * test_run_steps * test_step_s
+
+
+def trial_updates(c: Any) -> int:
+    """DQN updates in one trial of config `c`: one per learning robot and step, after each
+    robot's first `agent.warmup` learning steps."""
+    return int(update_schedule(c)[-1])
+
+
+def floor_seconds(updates: int, gflop: float, peaks: dict[str, float], precision: str) -> float:
+    """A trial's compute floor: its updates at the measured matmul peak of their precision.
+    Under bf16 the online network's forward and backward (≈ 2/3 of an update's FLOPs) run
+    in bf16, the target forward (≈ 1/3) in fp32."""
+    if precision == "bf16":
+        per_update = gflop * (2 / 3 / peaks["bf16"] + 1 / 3 / peaks["fp32"])
+    else:
+        per_update = gflop / peaks["fp32"]
+    return updates * per_update
+
+
+def archived(archive: Path | None, c: Any) -> list[TrialFolder]:
+    """The complete trials under `archive` that ran config `c` but for its seed, precision,
+    device and threads (`mrbench archive` keeps their config.yaml and meta.json)."""
+    if archive is None or not (Path(archive) / str(c.run.experiment)).is_dir():
+        return []
+    want = stored_config(c)
+    found = []
+    for path in sorted((Path(archive) / str(c.run.experiment)).glob("*/seed=*/config.yaml")):
+        folder = TrialFolder(path.parent)
+        if folder.meta().get("status") != "complete":
+            continue
+        differ = set(config_diff(folder.stored(), want)) - NOT_THE_EXPERIMENT
+        if not differ:
+            found.append(folder)
+    return found
+
+
+def mean_test_run_steps(folders: list[TrialFolder]) -> float | None:
+    """How many steps the folders' test runs lasted, on average over every test run."""
+    steps = []
+    for folder in folders:
+        with open(folder.path / "eval.csv", newline="") as f:
+            steps += [float(row["steps"]) for row in csv.DictReader(f)]
+    return statistics.fmean(steps) if steps else None
+
+
+def wall_seconds_here(folders: list[TrialFolder], precision: str) -> list[float]:
+    """Start-to-end seconds of the folders' trials that ran in one go on this CPU (same
+    model and flags) in `precision`: what a trial takes here, measured."""
+    here = cpu_info()
+    seconds = []
+    for folder in folders:
+        meta = folder.meta()
+        if meta.get("cpu") != here or meta.get("precision") != precision or meta.get("resumed"):
+            continue
+        start, end = (dt.datetime.fromisoformat(meta[k]) for k in ("started", "ended"))
+        seconds.append((end - start).total_seconds())
+    return seconds
+
+
+def project(
+    results: dict[str, Any], cores: int, jobs: list[Any], archive: Path | None = None
+) -> dict[str, Any]:
+    """The paper experiment's wall time from the measured rates and its real job list; the
+    test runs last as long as in the archive's trials of the same config (the full
+    `test.max_steps` where there are none), and the archive's trials timed on this CPU
+    give the measured floor ratio."""
+    rates = results["trial_steps_per_s_all_cores"]  # every core busy, as under joblib
+    test_step_s = rates["eval_ms_per_test_step"] / 1e3
+    peaks = results["matmul_peak_gflops_per_core"]
+    out: dict[str, Any] = {k: {} for k in PROJECTION_KEYS}
+    conditions = {str(c.curriculum.name): c for c in jobs}  # the seeds' trials cost the same
+    for name, c in conditions.items():
+        folders = archived(archive, c)
+        worst = float(c.test.max_steps)
+        steps = mean_test_run_steps(folders) or worst
+        precision = choose_precision(str(c.agent.precision), str(c.device), cpu_info())[0]
+        floor = floor_seconds(trial_updates(c), results["update_gflop"], peaks, precision)
+        seconds = trial_seconds(c, rates, test_step_s, steps)
+        walls = wall_seconds_here(folders, precision)
+        out["projected_trial_s"][name] = seconds
+        out["projected_trial_worst_s"][name] = trial_seconds(c, rates, test_step_s, worst)
+        out["test_run_steps"][name] = steps
+        out["trial_updates"][name] = trial_updates(c)
+        out["trial_floor_s"][name] = floor
+        out["floor_ratio"][name] = seconds / floor
+        out["archived_trials"][name] = len(folders)
+        out["measured_trial_s"][name] = walls
+        out["measured_floor_ratio"][name] = statistics.median(walls) / floor if walls else None
+        out["experiment_precision"] = precision
+    counts = Counter(str(c.curriculum.name) for c in jobs)
+    # joblib: one trial per core
+    total = sum(out["projected_trial_s"][name] * n for name, n in counts.items()) / cores
+    out["projected_full_experiment_s"] = total
+    out["assumptions"] = (
+        f"{len(jobs)} trials on {cores} processes of one thread (joblib), perfectly packed; "
+        f"rates measured with {cores} short trials running at once, in the experiment's "
+        f"precision; test runs last test_run_steps steps (the mean of the archive's trials "
+        f"of the same config under {archive}, else the full {int(jobs[0].test.max_steps)}; "
+        "projected_trial_worst_s takes the full length); update cost = measured difference "
+        "between short trials with and without updates; measured_trial_s: the archive's "
+        "trials that ran in one go on this CPU model and flags in this precision, start to end"
+    )
+    return out
+
+
+PROJECTION_KEYS = (
+    "projected_trial_s",
+    "projected_trial_worst_s",
+    "test_run_steps",
+    "trial_updates",
+    "trial_floor_s",
+    "floor_ratio",
+    "archived_trials",
+    "measured_trial_s",
+    "measured_floor_ratio",
+)

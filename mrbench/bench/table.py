@@ -1,0 +1,83 @@
+"""The terminal view of `mrbench bench`'s results."""
+
+from __future__ import annotations
+
+from statistics import median
+from typing import Any
+
+
+def table(results: dict[str, Any]) -> str:
+    """The terminal view of `bench`'s results."""
+    u = results["update"]
+    info = results["cpu"]
+    lines = [
+        f"cpu: {info['model']} (AMX bf16: {info['amx_bf16']}, AVX-512 BF16: "
+        f"{info['avx512_bf16']}); device={results['device']}",
+        f"agent.precision={info.get('requested', info['precision'])} takes {info['precision']}: "
+        f"{info.get('why', '')}",
+        f"matmul peak per core: fp32 {results['matmul_peak_gflops_per_core']['fp32']:.0f} GFLOP/s, "
+        f"bf16 {results['matmul_peak_gflops_per_core']['bf16']:.0f} GFLOP/s",
+        f"DQN update ({results['update_gflop']:.2f} GFLOP):",
+    ]
+    for name, row in u.items():
+        lines.append(
+            f"  {name:15s} {row['ms']:7.2f} ms  {row['gflops']:6.1f} GFLOP/s  "
+            f"{100 * row['of_peak']:5.1f} % of peak  ×{row['speedup_vs_fp32']:.2f} vs fp32"
+        )
+    greedy = ", ".join(
+        f"batch {k.removeprefix('batch_')} {ms:.2f} ms"
+        for k, ms in results["greedy_forward_ms"].items()
+    )
+    lines.append(f"greedy forward: {greedy}")
+    e = results["evaluation"]
+    lines.append(
+        f"one evaluation (10 test runs, {e['test_run_steps']} steps): {e['seconds']:.1f} s"
+    )
+    for name, c in results["camera"].items():
+        lines.append(
+            f"camera {name:8s}: {c['images_per_s']:6.0f} images/s "
+            f"(×{c['speedup_vs_pybullet']:.1f}), "
+            f"10 worlds at once {c['images_per_s_10_worlds']:6.0f} images/s "
+            f"(×{c['speedup_vs_pybullet_10_worlds']:.1f}); env step {c['ms_per_env_step']:.2f} ms"
+        )
+    alone, busy = results["trial_steps_per_s"], results["trial_steps_per_s_all_cores"]
+    lines.append(f"short trials (one process alone / one of {results['cores']} at once):")
+    for name, rate in alone.items():
+        unit = "ms per test-run step" if name.startswith("eval") else "steps/s"
+        lines.append(f"  {name:22s} {rate:8.2f} / {busy[name]:8.2f} {unit}")
+    launch = results["launch"]
+    lines.append(
+        "three-robot training steps/s of the whole machine: "
+        + ", ".join(
+            f"{k.removesuffix('_steps_per_s')} {v:.1f}" for k, v in launch.items() if k != "note"
+        )
+    )
+    lines.append(
+        "command line (s, fresh interpreter): "
+        + ", ".join(f"{k.removeprefix('mrbench ')} {v:.2f}" for k, v in results["cli_s"].items())
+    )
+    lines.append(
+        f"peak RSS (3 full replay memories, 10 test worlds): {results['peak_rss_mb']:.0f} MB"
+    )
+    for name, s in results["projected_trial_s"].items():
+        floor = results["trial_floor_s"][name]
+        lines.append(
+            f"projected trial ({name}): {s / 60:.0f} min with test runs of "
+            f"{results['test_run_steps'][name]:.0f} steps "
+            f"({results['projected_trial_worst_s'][name] / 60:.0f} min with full ones); "
+            f"floor {floor / 60:.0f} min ({results['trial_updates'][name]:,} updates at the "
+            f"matmul peak), floor_ratio {s / floor:.2f}"
+        )
+        walls = results["measured_trial_s"][name]
+        if walls:
+            lines.append(
+                f"  measured here ({len(walls)} archived trials of "
+                f"{results['archived_trials'][name]}): median {median(walls) / 60:.0f} min, "
+                f"floor_ratio {results['measured_floor_ratio'][name]:.2f}"
+            )
+    lines.append(
+        f"projected_full_experiment_s: {results['projected_full_experiment_s']:.0f} "
+        f"({results['projected_full_experiment_s'] / 3600:.1f} h)"
+    )
+    lines.append(f"assumptions: {results['assumptions']}")
+    return "\n".join(lines)
