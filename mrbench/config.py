@@ -148,12 +148,14 @@ class StageCfg:
     steps: int | None = None
     present: list[str] | None = None
     learning: list[str] | None = None
+    restart_epsilon: bool = False
 
 
 @dataclass
 class CurriculumCfg:
     name: str = MISSING
     scale: float = MISSING
+    hand_over: str = "last"
     stages: list[StageCfg] = field(default_factory=list)
 
 
@@ -198,6 +200,8 @@ TOGETHER: Final = ("auto", "true", "false")  # agent.update_together; auto: on C
 PRECISIONS: Final = ("auto", "fp32", "bf16")  # auto: mrbench/machine.py decides
 ARENA_KINDS: Final = ("ring", "oval")
 CAMERA_BACKENDS: Final = ("pybullet", "raycast")
+# the network a robot acts with when a stage freezes it: its last, or its best-evaluated
+HAND_OVER: Final = ("last", "best")
 
 
 # --- composition -----------------------------------------------------------------------
@@ -311,6 +315,8 @@ def validate(cfg: DictConfig) -> DictConfig:
     _require(
         isinstance(scale, int | float) and scale > 0, "curriculum.scale", scale, "a number > 0"
     )
+    hand_over = cfg.curriculum.hand_over
+    _require(hand_over in HAND_OVER, "curriculum.hand_over", hand_over, f"one of {HAND_OVER}")
     stages(cfg.curriculum, list(cfg.robots.agents), int(cfg.train.steps))
     return cfg
 

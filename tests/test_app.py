@@ -28,14 +28,18 @@ def csvs(folder: Path) -> tuple[bytes, bytes]:
 @pytest.mark.parametrize("experiment", group_options("experiment"))
 def test_every_experiment_composes_for_each_of_its_jobs(experiment: str) -> None:
     jobs = expand([f"+experiment={experiment}"], multirun=True)  # tiny sweeps only with -m
-    expected = 20 if experiment == "curriculum" else 4  # seeds × {none, slow_first}
-    assert len(jobs) == expected
-    conditions = set()
+    # seeds × conditions, and the folder the trials go to
+    paper = {"none", "slow_first"}
+    expected = {
+        "curriculum": (20, paper, "curriculum"),
+        "variants": (10, {"slow_first_best", "slow_first_eps"}, "curriculum_variants"),
+    }.get(experiment, (4, paper, experiment))
+    conditions, folders = set(), set()
     for job in jobs:
         cfg = compose(job)
-        assert cfg.run.experiment == experiment
+        folders.add(cfg.run.experiment)
         conditions.add(cfg.curriculum.name)
-    assert conditions == {"none", "slow_first"}
+    assert (len(jobs), conditions, folders) == (expected[0], expected[1], {expected[2]})
 
 
 def test_the_paper_experiment_is_the_papers_sizes() -> None:
@@ -161,6 +165,25 @@ def test_a_folder_of_another_config_is_refused(store: Path, tmp_path: Path) -> N
     assert csvs(folder) == before
     again = mrbench(tmp_path, *TINY, "run.fresh=true")
     assert again.returncode == 0 and "complete" in again.stdout
+
+
+def test_a_trial_stored_before_the_variant_keys_still_resumes_and_pools(
+    store: Path, tmp_path: Path
+) -> None:
+    """Seeds 0–4 of the paper experiment were stored before curriculum.hand_over and each
+    stage's restart_epsilon existed: their defaults keep what those trials computed."""
+    from mrbench.report.aggregate import load
+
+    for stored in (store / "tiny").glob("curriculum=*/seed=0/config.yaml"):
+        lines = stored.read_text().splitlines(keepends=True)
+        old = [x for x in lines if "hand_over:" not in x and "restart_epsilon:" not in x]
+        assert len(old) < len(lines)
+        stored.write_text("".join(old))
+    result = mrbench(tmp_path, *TINY)  # seed 0, no curriculum: complete, so skipped
+    assert result.returncode == 0 and "skipped" in result.stdout, result.stderr[-2000:]
+    (experiment,) = load([store]).values()
+    assert all(len(c.trials) == 2 for c in experiment.conditions.values())  # seeds 0 and 1
+    assert not experiment.excluded
 
 
 def test_a_failing_trial_does_not_stop_the_sweep(tmp_path: Path) -> None:

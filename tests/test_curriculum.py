@@ -51,3 +51,20 @@ def test_learning_robots_must_be_present() -> None:
 def test_too_few_steps_for_the_last_stage_is_refused() -> None:
     with pytest.raises(ConfigError, match=r"curriculum\.stages\.2\.steps"):
         _plan("curriculum=slow_first", "train.steps=6000")
+
+
+def test_the_variants_change_only_the_hand_over_or_stage_3s_epsilon() -> None:
+    plain = _plan("curriculum=slow_first")
+    assert _plan("curriculum=slow_first_best") == plain
+    assert compose(["curriculum=slow_first_best"]).curriculum.hand_over == "best"
+    assert compose(["curriculum=slow_first"]).curriculum.hand_over == "last"
+    eps = _plan("curriculum=slow_first_eps")
+    assert [s.restart_epsilon for s in eps] == [False, False, True]
+    assert [(s.steps, s.present, s.learning) for s in eps] == [
+        (s.steps, s.present, s.learning) for s in plain
+    ]
+
+
+def test_a_bad_hand_over_is_refused_with_the_allowed_values() -> None:
+    with pytest.raises(ConfigError, match=r"curriculum\.hand_over='worst' .*last.*best"):
+        compose(["curriculum.hand_over=worst"])

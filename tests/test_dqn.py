@@ -120,3 +120,20 @@ def test_bf16_is_the_online_networks_update_only() -> None:
         all_bf16 = agent.target(b.next_obs, bf16=True).max(1).values
     assert agent.update() == pytest.approx(expected, rel=1e-6)
     assert not torch.equal(all_bf16, agent.target(b.next_obs).max(1).values)  # it would differ
+
+
+def test_restarting_epsilon_starts_the_schedule_again_and_survives_a_checkpoint() -> None:
+    agent = _agent()
+    agent.learn_steps = 10_000  # the slow robot after curriculum stage 1: ε = 0.02
+    assert agent.epsilon == pytest.approx(0.02)
+    agent.restart_epsilon()
+    assert agent.epsilon == pytest.approx(0.1)
+    agent.learn_steps += 6_250
+    assert agent.epsilon == pytest.approx(0.05)
+    state = agent.state_dict()
+    fresh = _agent()
+    fresh.load_state_dict(state)
+    assert fresh.epsilon == pytest.approx(0.05)
+    del state["epsilon_from"]  # a checkpoint written before the key existed
+    fresh.load_state_dict(state)
+    assert fresh.epsilon == 0.0  # 16,250 steps since the start: the schedule is over

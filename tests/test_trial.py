@@ -122,3 +122,51 @@ def test_resuming_from_a_checkpoint_is_bit_identical(at: int) -> None:
     resumed = trial.run(compose(overrides), resume=state)
     pd.testing.assert_frame_equal(whole.train, resumed.train, check_exact=True)
     pd.testing.assert_frame_equal(whole.evals, resumed.evals, check_exact=True)
+
+
+class _Networks(trial.Hook):
+    """The slow robot's network and score at each evaluation, and at each stage's start."""
+
+    def __init__(self) -> None:
+        self.evaluated: list[tuple[float, dict]] = []
+        self.at_stage: dict[str, dict] = {}
+
+    def on_eval(self, t: trial.Trial, rows: list, trace: object) -> None:
+        if t.stage.name == "slow_alone":
+            score = sum(r["steps"] for r in rows) / len(rows)
+            self.evaluated.append((score, _params(t)))
+
+    def on_stage(self, t: trial.Trial) -> None:
+        self.at_stage[t.stage.name] = _params(t)
+
+
+def _params(t: trial.Trial) -> dict:
+    return {k: v.clone() for k, v in t.learners["slow"].q.state_dict().items()}
+
+
+def _same(a: dict, b: dict) -> bool:
+    return all(torch.equal(a[k], b[k]) for k in a)
+
+
+@pytest.mark.parametrize("hand_over", ["last", "best"])
+def test_the_frozen_slow_robot_acts_with_its_last_or_its_best_network(hand_over: str) -> None:
+    cfg = compose(
+        [
+            *TINY,
+            "curriculum=slow_first",
+            f"curriculum.hand_over={hand_over}",
+            "curriculum.scale=1",
+            "curriculum.stages.0.steps=60",  # evaluations at steps 20, 40, 60
+            "curriculum.stages.1.steps=10",
+        ]
+    )
+    hook = _Networks()
+    trial.run(cfg, hook)
+    scores = [s for s, _ in hook.evaluated]
+    assert len(scores) == 3
+    first_best = scores.index(max(scores))  # ties: the earliest best
+    frozen = hook.at_stage["slow_frozen"]
+    want = hook.evaluated[first_best if hand_over == "best" else -1][1]
+    assert _same(frozen, want)
+    if hand_over == "best" and first_best != 2:
+        assert not _same(frozen, hook.evaluated[-1][1])

@@ -54,6 +54,7 @@ class DQNAgent:
         self.replay = ReplayMemory(int(cfg.replay_capacity), obs_shape[1:])
         self.ps_k, self.ps_beta = int(profit_sharing.k), float(profit_sharing.beta)
         self.learn_steps = 0  # steps this robot has spent learning, warm-up included
+        self.epsilon_from = 0  # the learn_steps at which its ε schedule (re)started
         self.updates = 0
 
     @classmethod
@@ -68,10 +69,15 @@ class DQNAgent:
 
     @property
     def epsilon(self) -> float:
-        """§4.1: linear from `start` to `end` over `steps` of this robot's learning."""
+        """§4.1: linear from `start` to `end` over `steps` of this robot's learning (since
+        `restart_epsilon`, where a curriculum stage restarts it)."""
         eps = self.cfg.epsilon
-        frac = min(1.0, self.learn_steps / eps.steps)
+        frac = min(1.0, (self.learn_steps - self.epsilon_from) / eps.steps)
         return float(eps.start + (eps.end - eps.start) * frac)
+
+    def restart_epsilon(self) -> None:
+        """Start the ε schedule again from `start` (a reading of §4.2's "restarts learning")."""
+        self.epsilon_from = self.learn_steps
 
     @property
     def warming_up(self) -> bool:
@@ -150,6 +156,7 @@ class DQNAgent:
             "replay": self.replay.state_dict(),
             "rng": self.rng.bit_generator.state,
             "learn_steps": self.learn_steps,
+            "epsilon_from": self.epsilon_from,
             "updates": self.updates,
         }
 
@@ -160,4 +167,5 @@ class DQNAgent:
         self.replay.load_state_dict(state["replay"])
         self.rng.bit_generator.state = state["rng"]
         self.learn_steps = int(state["learn_steps"])
+        self.epsilon_from = int(state.get("epsilon_from", 0))  # checkpoints from before it
         self.updates = int(state["updates"])

@@ -14,7 +14,7 @@ from typing import Any
 import pandas as pd
 import yaml
 
-from mrbench.store.runs import config_diff
+from mrbench.store.runs import config_diff, upgrade
 
 
 class ReportError(ValueError):
@@ -71,7 +71,7 @@ def _read_trial(meta_path: Path) -> TrialData | str:
         return "not a trial folder (expected …/<experiment>/<condition>/seed=<k>/)"
     try:
         meta = json.loads(meta_path.read_text())
-        config = yaml.safe_load((folder / "config.yaml").read_text())
+        config = upgrade(yaml.safe_load((folder / "config.yaml").read_text()))
         train = pd.read_csv(folder / "train.csv")
         evals = pd.read_csv(folder / "eval.csv")
     except (OSError, ValueError, yaml.YAMLError, pd.errors.EmptyDataError) as err:

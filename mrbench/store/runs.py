@@ -84,6 +84,19 @@ def stored_config(cfg: DictConfig) -> dict[str, Any]:
     return data
 
 
+def upgrade(config: Any) -> Any:
+    """A stored config as the schema reads it now: keys the schema gained after the trial
+    ran get the value that keeps what it computed (curriculum.hand_over=last, each stage's
+    restart_epsilon=false), so its folder still resumes and pools with newer trials."""
+    curriculum = config.get("curriculum") if isinstance(config, dict) else None
+    if isinstance(curriculum, dict):
+        curriculum.setdefault("hand_over", "last")
+        for stage in curriculum.get("stages") or []:
+            if isinstance(stage, dict):
+                stage.setdefault("restart_epsilon", False)
+    return config
+
+
 def config_diff(old: Any, new: Any, prefix: str = "") -> list[str]:
     """Dotted keys whose values differ between two plain config trees."""
     if isinstance(old, dict) and isinstance(new, dict):
@@ -249,7 +262,7 @@ class TrialFolder:
     # config
     def stored(self) -> dict[str, Any] | None:
         try:
-            return OmegaConf.to_container(OmegaConf.load(self.path / "config.yaml"))  # type: ignore[return-value]
+            return upgrade(OmegaConf.to_container(OmegaConf.load(self.path / "config.yaml")))
         except FileNotFoundError:
             return None
 

@@ -14,6 +14,7 @@ class Stage:
     steps: int
     present: tuple[str, ...]  # robots in the arena
     learning: tuple[str, ...]  # robots that learn; the other present ones are frozen
+    restart_epsilon: bool = False  # its learning robots' ε schedules start again from `start`
 
     @property
     def frozen(self) -> tuple[str, ...]:
@@ -51,9 +52,13 @@ def stages(curriculum: Any, agents: list[str], total_steps: int) -> list[Stage]:
                 f"{key}.steps={steps!r} is not allowed: a positive integer "
                 "(is train.steps large enough?)"
             )
+        restart = stage.get("restart_epsilon", False)
+        if not isinstance(restart, bool):
+            raise ConfigError(f"{key}.restart_epsilon={restart!r} is not allowed: true or false")
         if set(present) == set(agents):
             full_steps += steps
-        out.append(Stage(str(stage.get("name", f"stage_{k}")), steps, present, learning))
+        name = str(stage.get("name", f"stage_{k}"))
+        out.append(Stage(name, steps, present, learning, restart))
     return out
 
 

@@ -75,6 +75,8 @@ class Trial:
     infos: dict[str, dict] = field(default_factory=dict)
     overtakes: Overtakes | None = None
     starts: dict[str, bool] = field(default_factory=dict)  # the next transition begins an episode
+    # curriculum.hand_over=best: each learning robot's best evaluation {"score", "q"} so far
+    best: dict[str, dict[str, Any]] = field(default_factory=dict)
 
     @property
     def stage(self) -> Stage:
@@ -93,6 +95,7 @@ class Trial:
             "env_rng": self.env_rng.bit_generator.state,
             "torch_rng": torch.get_rng_state(),
             "learners": {a: learner.state_dict() for a, learner in self.learners.items()},
+            "best": self.best,
             "stage": None,
         }
         if self.env is not None and self.overtakes is not None:
@@ -164,6 +167,10 @@ def _run_stage(trial: Trial, hook: Hook, resume: dict[str, Any] | None) -> None:
         trial.obs, trial.infos = trial.env.reset()
         trial.overtakes.reset(trial.infos)
         trial.starts = dict.fromkeys(stage.present, True)
+        _hand_over(trial)
+        if stage.restart_epsilon:
+            for a in stage.learning:
+                learners[a].restart_epsilon()
     else:
         trial.env.load_state_dict(resume["env"])
         trial.overtakes.load_state_dict(resume["overtakes"])
@@ -216,6 +223,16 @@ def _run_stage(trial: Trial, hook: Hook, resume: dict[str, Any] | None) -> None:
         trial.env, trial.overtakes = None, None
 
 
+def _hand_over(trial: Trial) -> None:
+    """At a stage's start, `curriculum.hand_over=best`: each robot the stage freezes acts
+    with the network of its best evaluation while it learned, not with its last one."""
+    for a in trial.stage.frozen:
+        if a in trial.best:
+            q = trial.best.pop(a)["q"]
+            trial.learners[a].q.load_state_dict(q)
+            trial.learners[a].target.load_state_dict(q)
+
+
 def together(cfg: DictConfig, learners: list[DQNAgent]) -> LearnerGroup | None:
     """`agent.update_together`: the stage's learners as one group (auto: on CUDA only)."""
     mode = str(cfg.agent.update_together)
@@ -229,6 +246,7 @@ def _restore(trial: Trial, state: dict[str, Any]) -> dict[str, Any] | None:
     trial.train_rows = list(state["train_rows"])
     trial.eval_rows = list(state["eval_rows"])
     trial.env_rng.bit_generator.state = state["env_rng"]
+    trial.best = dict(state.get("best", {}))  # checkpoints from before hand_over
     torch.set_rng_state(state["torch_rng"])
     for a, learner in trial.learners.items():
         learner.load_state_dict(state["learners"][a])
@@ -256,6 +274,12 @@ def _evaluate(trial: Trial, evaluator: Evaluator, hook: Hook) -> None:
     k = trial.evaluations
     runs, trace = evaluator.run(k, trial.learners, trace=k in trial.traced)
     rows = [{"eval": k, **_context(trial), **r} for r in runs]
+    if trial.cfg.curriculum.hand_over == "best":
+        score = float(np.mean([r["steps"] for r in runs]))  # the greedy test runs' length
+        for a in trial.stage.learning:
+            if a not in trial.best or score > trial.best[a]["score"]:
+                q = trial.learners[a].q.state_dict()
+                trial.best[a] = {"score": score, "q": {n: t.clone() for n, t in q.items()}}
     trial.evaluations += 1
     trial.eval_rows.extend(rows)
     hook.on_eval(trial, rows, trace)

@@ -3,6 +3,7 @@
 # Stage 1's steps are extra (SPEC §2): both conditions have train.steps three-robot steps.
 name: slow_first
 scale: 1.0           # multiplies the fixed stage lengths (toy-sized experiments)
+hand_over: last      # the frozen slow robot acts with its last network (best: its best-evaluated)
 stages:
   - name: slow_alone
     steps: 10000
@@ -16,3 +17,4 @@ stages:
     steps: null
     present: null
     learning: null
+    restart_epsilon: false   # true: its ε schedule starts again (curriculum=slow_first_eps)

@@ -1,0 +1,16 @@
+# @package _global_
+# Issue 11's two readings of the curriculum (§2.3, §4.2), each on 5 seeds, fp32 like the
+# paper experiment, to be reported beside its none and slow_first conditions:
+#   mrbench run +experiment=variants
+run:
+  experiment: curriculum_variants
+
+hydra:
+  mode: MULTIRUN
+  sweeper:
+    params:
+      seed: range(0,5)
+      curriculum: slow_first_best,slow_first_eps
+
+agent:
+  precision: fp32
