@@ -191,3 +191,35 @@ def test_the_stage_tables_pool_each_seeds_stage_mean(store: Path) -> None:
     axis = stages.by_axis(exp, [0, 1000, 2000]).set_index(["condition", "axis"])
     # evaluations at 500 and 1,000 fall in (0, 1,000]: seed 0 mean 75, seed 1 95 → 85
     assert axis.loc[("curriculum=none", "env_step"), "(0, 1,000]"].startswith("85.0 [")
+
+
+@pytest.mark.parametrize("hand_over", ["last", "best"])
+def test_the_hand_over_table_gives_the_frozen_network_and_the_final_scores(
+    store: Path, hand_over: str
+) -> None:
+    from mrbench.report import stages
+    from mrbench.report.summary import final_scores
+
+    folder = store / "exp" / "curriculum=slow_first" / "seed=0"
+    evals = pd.read_csv(folder / "eval.csv")
+    solo = evals["eval"] < 2  # evaluations 0 and 1: the slow robot alone, 300 then 400 steps
+    evals.loc[solo, ["stage", "present"]] = ["slow_alone", "slow"]
+    evals.loc[~solo, "stage"] = "all_learning"
+    evals.loc[evals["eval"] == 0, "steps"] = 400  # its best network came first
+    evals.loc[evals["eval"] == 1, "steps"] = 300
+    evals.to_csv(folder / "eval.csv", index=False)
+    for other in store.glob("exp/curriculum=slow_first/seed=*/config.yaml"):
+        seed_config = yaml.safe_load(other.read_text())
+        seed_config["curriculum"]["hand_over"] = hand_over
+        other.write_text(yaml.safe_dump(seed_config))
+    exp = load([store])["exp"]
+    finals = {
+        c.name: dict(zip((t.seed for t in c.trials), final_scores(c), strict=True))
+        for c in exp.conditions.values()
+    }
+    (row,) = stages.hand_over(exp, "slow", finals).to_dict("records")  # seed 1 has no solo stage
+    assert row["seed"] == 0
+    assert row["handed over"] == ("300.0" if hand_over == "last" else "400.0")
+    assert row["best before the freeze"] == "400.0"
+    assert row["final"] == "475.0"  # mean(450, 500): its three-robot evaluations
+    assert row["final without curriculum"] == "150.0"  # none, seed 0: mean(100, 150, 200)

@@ -6,7 +6,8 @@ of per-seed values with a 95 % bootstrap interval over seeds:
 - test runs: mean test-run steps, and who ended them (`ended_by`) and how (`end`);
 - training: collisions per window, per robot, and the robot's ε (frozen robots act greedily);
 - the slow robot's greedy skill: its solo test runs at the end of stage 1, how often it
-  ends the three-robot test runs while frozen, and after it learns again.
+  ends the three-robot test runs while frozen, and after it learns again;
+- per seed, the network the slow robot is frozen with against the trial's final score.
 """
 
 from __future__ import annotations
@@ -147,6 +148,41 @@ def slow_skill(exp: Experiment, slow: str) -> pd.DataFrame:
                             f"{slow} mm / step": _band([1000 * s for s in speed]),
                         }
                     )
+    return pd.DataFrame(rows)
+
+
+def hand_over(exp: Experiment, slow: str, finals: dict[str, dict[int, float]]) -> pd.DataFrame:
+    """Per seed of each condition that freezes `slow`: the greedy test-run steps of the
+    network it is frozen with (its last evaluation before the freeze, or its best under
+    `curriculum.hand_over=best`), its best one, and the trial's final score beside the
+    final score of the same seed without curriculum (`finals`: condition → seed → score)."""
+    rows = []
+    baseline = next((c for c in exp.conditions.values() if c.curriculum == "none"), None)
+    for cond in exp.conditions.values():
+        plan = [s["name"] for s in cond.trials[0].config["curriculum"]["stages"]]
+        frozen = [k for k, name in enumerate(plan) if k and not _learning(cond, name, slow)]
+        if not frozen:
+            continue
+        before = plan[frozen[0] - 1]  # the stage that trains the network handed over
+        best = cond.trials[0].config["curriculum"].get("hand_over", "last") == "best"
+        for t in cond.trials:
+            means = t.evals[t.evals["stage"] == before].groupby("eval")["steps"].mean()
+            if means.empty:
+                continue
+            rows.append(
+                {
+                    "condition": cond.name,
+                    "seed": t.seed,
+                    "handed over": f"{(means.max() if best else means.iloc[-1]):.1f}",
+                    "best before the freeze": f"{means.max():.1f}",
+                    "final": f"{finals[cond.name][t.seed]:.1f}",
+                    "final without curriculum": (
+                        f"{finals[baseline.name][t.seed]:.1f}"
+                        if baseline is not None and t.seed in finals[baseline.name]
+                        else "–"
+                    ),
+                }
+            )
     return pd.DataFrame(rows)
 
 

@@ -8,6 +8,7 @@ from typing import Any, Final
 
 import numpy as np
 import pandas as pd
+from scipy.stats import spearmanr
 
 from mrbench.report import figures, stages
 from mrbench.report.aggregate import Condition, Experiment
@@ -294,7 +295,35 @@ def _stage_section(exp: Experiment) -> list[str]:
         "### What each step axis of Fig. 9 credits: mean test-run steps (three robots) by bin",
         "",
         *stages.markdown(stages.by_axis(exp, edges)),
+        *_hand_over_section(exp, slow),
     ]
+
+
+def _hand_over_section(exp: Experiment, slow: str) -> list[str]:
+    """Per seed: the network the slow robot is frozen with, and how the trial ends."""
+    finals = {
+        c.name: dict(zip((t.seed for t in c.trials), final_scores(c), strict=True))
+        for c in exp.conditions.values()
+    }
+    table = stages.hand_over(exp, slow, finals)
+    if table.empty:
+        return []
+    lines = [
+        "",
+        f"### The network `{slow}` is frozen with, and the trial's final score, per seed",
+        "",
+        *stages.markdown(table),
+    ]
+    for name, rows in table.groupby("condition", sort=False):
+        handed, final = rows["handed over"].astype(float), rows["final"].astype(float)
+        if len(rows) >= 3 and handed.nunique() > 1 and final.nunique() > 1:
+            rho, p = spearmanr(handed, final)
+            lines += [
+                "",
+                f"{name}: Spearman ρ(handed over, final) = {rho:.2f} (p = {p:.3f}, "
+                f"n = {len(rows)} seeds)",
+            ]
+    return lines
 
 
 def _video(exp: Experiment, out: Path) -> dict[str, str]:
