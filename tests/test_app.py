@@ -32,7 +32,7 @@ def test_every_experiment_composes_for_each_of_its_jobs(experiment: str) -> None
     paper = {"none", "slow_first"}
     expected = {
         "curriculum": (20, paper, "curriculum"),
-        "variants": (10, {"slow_first_best", "slow_first_eps"}, "curriculum_variants"),
+        "variants": (10, {"slow_first_best", "slow_first_eps"}, "curriculum"),
     }.get(experiment, (4, paper, experiment))
     conditions, folders = set(), set()
     for job in jobs:

@@ -29,11 +29,12 @@ def make_trial(
     overtakes: float = 0.0,
     status: str = "complete",
     gamma: float = 0.95,
+    experiment: str = "exp",
 ) -> Path:
     """A trial folder as the pipeline writes it, with the given per-window and per-eval numbers."""
     curriculum = condition.split("=", 1)[1]
     cfg = compose([f"curriculum={curriculum}", f"seed={seed}", f"agent.gamma={gamma}"])
-    folder = root / "exp" / condition / f"seed={seed}"
+    folder = root / experiment / condition / f"seed={seed}"
     folder.mkdir(parents=True)
     (folder / "config.yaml").write_text(yaml.safe_dump(stored_config(cfg)))
     meta = {"status": status, "steps_done": 500 * len(wall), "steps_total": 500 * len(wall)}
@@ -223,3 +224,27 @@ def test_the_hand_over_table_gives_the_frozen_network_and_the_final_scores(
     assert row["best before the freeze"] == "400.0"
     assert row["final"] == "475.0"  # mean(450, 500): its three-robot evaluations
     assert row["final without curriculum"] == "150.0"  # none, seed 0: mean(100, 150, 200)
+
+
+def test_the_variants_are_reported_beside_the_papers_conditions(tmp_path: Path) -> None:
+    runs = tmp_path / "runs"
+    for condition in ("none", "slow_first", "slow_first_best", "slow_first_eps"):
+        for seed in (0, 1):
+            steps = [50, 100, 150, 200]
+            make_trial(
+                runs,
+                f"curriculum={condition}",
+                seed,
+                [4] * 4,
+                [2] * 4,
+                steps,
+                experiment="curriculum",
+            )
+    exp = load([runs])["curriculum"]
+    report(exp, tmp_path / "out")
+    summary = (tmp_path / "out" / "summary.md").read_text()
+    assert "(curriculum, best network frozen): 2 complete" in summary
+    assert "(curriculum, ε restarted): 2 complete" in summary
+    missing = [line for line in summary.splitlines() if "missing seeds" in line]
+    # the paper's two conditions lack seeds 2–9; the 5-seed variants are not the paper's
+    assert [line.split("`")[1] for line in missing] == ["curriculum=none", "curriculum=slow_first"]

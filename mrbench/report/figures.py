@@ -161,7 +161,11 @@ def fig9(exp: Experiment, out: Path) -> pd.DataFrame:
     max_steps = int(exp.trials[0].config["test"]["max_steps"])
     axes[0].set(ylabel=f"mean test-run steps (≤ {max_steps})", ylim=(0, max_steps * 1.05))
     seeds = ", ".join(f"{_seeds(len(c.trials))} {label(c)}" for c in exp.conditions.values())
-    fig.suptitle(f"{exp.name}: Fig. 9, learning performance ({seeds}; 95 % bands)")
+    title = f"{exp.name}: Fig. 9, learning performance"
+    if len(exp.conditions) > 2:  # the variants beside the paper's two: one line is too long
+        fig.suptitle(f"{title} (95 % bands)\n{seeds}")
+    else:
+        fig.suptitle(f"{title} ({seeds}; 95 % bands)")
     _save(fig, out, "fig9_curriculum")
     table.to_csv(out / "fig9_curriculum.csv", index=False)
     return table

@@ -18,6 +18,7 @@ class ReportSettings:
     alpha: float
     paper_experiment: str
     paper_seeds: int
+    paper_conditions: list[str]
     labels: dict[str, str]
     colours: dict[str, str]
 

@@ -185,6 +185,8 @@ def write(
         )
     if exp.name == settings().paper_experiment:
         for cond in exp.conditions.values():
+            if cond.curriculum not in settings().paper_conditions:
+                continue  # a variant, not one of the paper's 10-seed conditions
             missing = sorted(set(range(settings().paper_seeds)) - set(cond.seeds))
             if missing:
                 lines.append(

@@ -1,9 +1,10 @@
 # @package _global_
 # Issue 11's two readings of the curriculum (§2.3, §4.2), each on 5 seeds, fp32 like the
-# paper experiment, to be reported beside its none and slow_first conditions:
+# paper experiment. Their trials go into the paper experiment's folder as two more
+# conditions, so `mrbench report` draws and tabulates them beside none and slow_first:
 #   mrbench run +experiment=variants
 run:
-  experiment: curriculum_variants
+  experiment: curriculum
 
 hydra:
   mode: MULTIRUN

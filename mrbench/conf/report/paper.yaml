@@ -6,9 +6,14 @@ late_part: 3            # "late" evaluations: the last 1/3 of them (overtakes ve
 alpha: 0.05             # Mann–Whitney p below this: a verdict, above: inconclusive
 paper_experiment: curriculum   # the experiment whose seeds are the paper's
 paper_seeds: 10                # seeds 0–9 (§4.2)
+paper_conditions: [none, slow_first]   # its conditions; others (the variants) are extra
 labels:                 # curriculum name → legend label
   none: without curriculum
   slow_first: with curriculum
+  slow_first_best: curriculum, best network frozen
+  slow_first_eps: curriculum, ε restarted
 colours:
   none: tab:blue
   slow_first: tab:red
+  slow_first_best: tab:green
+  slow_first_eps: tab:orange
