@@ -106,11 +106,19 @@ class _Snapshot(trial.Hook):
             self.state = buffer.getvalue()
 
 
-@pytest.mark.parametrize("at", [30, 20])  # mid-stage, and at a stage's end
-def test_resuming_from_a_checkpoint_is_bit_identical(at: int) -> None:
+@pytest.mark.parametrize(
+    ("at", "curriculum"),
+    [
+        (30, "slow_first"),  # mid-stage
+        (20, "slow_first"),  # at a stage's end
+        (20, "slow_first_best"),  # the best network is kept in the checkpoint, frozen after
+        (20, "slow_first_eps"),  # stage 3's ε restart comes after the resume
+    ],
+)
+def test_resuming_from_a_checkpoint_is_bit_identical(at: int, curriculum: str) -> None:
     overrides = [
         *TINY,
-        "curriculum=slow_first",
+        f"curriculum={curriculum}",
         "curriculum.scale=1",
         "curriculum.stages.0.steps=20",
         "curriculum.stages.1.steps=10",
