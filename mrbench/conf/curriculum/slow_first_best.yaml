@@ -1,8 +1,9 @@
 # A reading of §2.3 for issue 11's variants: the slow robot is frozen with "the parameter
 # values of DQN which were acquired through the initial learning" taken as its
-# best-evaluated network of stage 1, not its last (on seeds 0–2 the last solo evaluation
-# scored 77.7 / 77.0 / 500 steps and the curriculum's final scores followed: 69.7 / 80.6 /
-# 380.4; results/curriculum, README Results).
+# best-evaluated network of stage 1, not its last. Its last solo evaluations on seeds 0–5
+# scored 77.7 / 77.0 / 500 / 469.4 / 500 / 74.8 steps, its best 500 / 180.1 / 500 / 500 /
+# 500 / 124.5 (results/curriculum; Spearman ρ of the last one with the curriculum's final
+# score: 0.23 over the 6 seeds, README Results).
 defaults:
   - slow_first
   - _self_
