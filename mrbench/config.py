@@ -20,7 +20,7 @@ from omegaconf.errors import OmegaConfBaseException
 
 from mrbench.errors import ConfigError
 from mrbench.sim.arena import START_POINTS
-from mrbench.trial.curriculum import stages
+from mrbench.trial.curriculum import HAND_OVER, stages
 
 CONF_DIR: Final[Path] = Path(__file__).resolve().parent / "conf"  # shipped in the wheel
 
@@ -155,7 +155,7 @@ class StageCfg:
 class CurriculumCfg:
     name: str = MISSING
     scale: float = MISSING
-    hand_over: str = "last"
+    hand_over: str = HAND_OVER[0]
     stages: list[StageCfg] = field(default_factory=list)
 
 
@@ -200,8 +200,6 @@ TOGETHER: Final = ("auto", "true", "false")  # agent.update_together; auto: on C
 PRECISIONS: Final = ("auto", "fp32", "bf16")  # auto: mrbench/machine.py decides
 ARENA_KINDS: Final = ("ring", "oval")
 CAMERA_BACKENDS: Final = ("pybullet", "raycast")
-# the network a robot acts with when a stage freezes it: its last, or its best-evaluated
-HAND_OVER: Final = ("last", "best")
 
 
 # --- composition -----------------------------------------------------------------------

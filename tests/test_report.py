@@ -199,7 +199,7 @@ def test_the_hand_over_table_gives_the_frozen_network_and_the_final_scores(
     store: Path, hand_over: str
 ) -> None:
     from mrbench.report import stages
-    from mrbench.report.summary import final_scores
+    from mrbench.report.summary import finals_by_seed
 
     folder = store / "exp" / "curriculum=slow_first" / "seed=0"
     evals = pd.read_csv(folder / "eval.csv")
@@ -214,11 +214,9 @@ def test_the_hand_over_table_gives_the_frozen_network_and_the_final_scores(
         seed_config["curriculum"]["hand_over"] = hand_over
         other.write_text(yaml.safe_dump(seed_config))
     exp = load([store])["exp"]
-    finals = {
-        c.name: dict(zip((t.seed for t in c.trials), final_scores(c), strict=True))
-        for c in exp.conditions.values()
-    }
-    (row,) = stages.hand_over(exp, "slow", finals).to_dict("records")  # seed 1 has no solo stage
+    (row,) = stages.hand_over(exp, "slow", finals_by_seed(exp)).to_dict(
+        "records"
+    )  # seed 1 has no solo stage
     assert row["seed"] == 0
     assert row["handed over"] == ("300.0" if hand_over == "last" else "400.0")
     assert row["best before the freeze"] == "400.0"

@@ -128,13 +128,14 @@ def project(
         worst = float(c.test.max_steps)
         steps = mean_test_run_steps(folders) or worst
         precision = choose_precision(str(c.agent.precision), str(c.device), cpu_info())[0]
-        floor = floor_seconds(trial_updates(c), results["update_gflop"], peaks, precision)
+        updates = trial_updates(c)
+        floor = floor_seconds(updates, results["update_gflop"], peaks, precision)
         seconds = trial_seconds(c, rates, test_step_s, steps)
         walls = wall_seconds_here(folders, precision)
         out["projected_trial_s"][name] = seconds
         out["projected_trial_worst_s"][name] = trial_seconds(c, rates, test_step_s, worst)
         out["test_run_steps"][name] = steps
-        out["trial_updates"][name] = trial_updates(c)
+        out["trial_updates"][name] = updates
         out["trial_floor_s"][name] = floor
         out["floor_ratio"][name] = seconds / floor
         out["archived_trials"][name] = len(folders)

@@ -66,7 +66,7 @@ def table(results: dict[str, Any]) -> str:
             f"{results['test_run_steps'][name]:.0f} steps "
             f"({results['projected_trial_worst_s'][name] / 60:.0f} min with full ones); "
             f"floor {floor / 60:.0f} min ({results['trial_updates'][name]:,} updates at the "
-            f"matmul peak), floor_ratio {s / floor:.2f}"
+            f"matmul peak), floor_ratio {results['floor_ratio'][name]:.2f}"
         )
         walls = results["measured_trial_s"][name]
         if walls:

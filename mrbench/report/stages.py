@@ -164,7 +164,7 @@ def hand_over(exp: Experiment, slow: str, finals: dict[str, dict[int, float]]) -
         if not frozen:
             continue
         before = plan[frozen[0] - 1]  # the stage that trains the network handed over
-        best = cond.trials[0].config["curriculum"].get("hand_over", "last") == "best"
+        best = cond.trials[0].config["curriculum"]["hand_over"] == "best"  # upgraded on load
         for t in cond.trials:
             means = t.evals[t.evals["stage"] == before].groupby("eval")["steps"].mean()
             if means.empty:

@@ -76,6 +76,14 @@ def final_scores(cond: Condition) -> np.ndarray:
     return np.array(scores)
 
 
+def finals_by_seed(exp: Experiment) -> dict[str, dict[int, float]]:
+    """condition → seed → final score (`final_scores`)."""
+    return {
+        c.name: dict(zip((t.seed for t in c.trials), final_scores(c), strict=True))
+        for c in exp.conditions.values()
+    }
+
+
 def learning_area(cond: Condition) -> np.ndarray:
     """Per trial: mean test-run steps over every evaluation with all robots (higher = faster)."""
     return np.array([figures.eval_means(t).query("~solo")["steps"].mean() for t in cond.trials])
@@ -303,11 +311,7 @@ def _stage_section(exp: Experiment) -> list[str]:
 
 def _hand_over_section(exp: Experiment, slow: str) -> list[str]:
     """Per seed: the network the slow robot is frozen with, and how the trial ends."""
-    finals = {
-        c.name: dict(zip((t.seed for t in c.trials), final_scores(c), strict=True))
-        for c in exp.conditions.values()
-    }
-    table = stages.hand_over(exp, slow, finals)
+    table = stages.hand_over(exp, slow, finals_by_seed(exp))
     if table.empty:
         return []
     lines = [

@@ -30,6 +30,7 @@ import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from mrbench.machine import choose_precision, cpu_info
+from mrbench.trial.curriculum import HAND_OVER, Stage
 
 CHECKPOINTS_KEPT: Final[int] = 2
 _UMASK: Final[int] = os.umask(0o022)
@@ -90,10 +91,10 @@ def upgrade(config: Any) -> Any:
     restart_epsilon=false), so its folder still resumes and pools with newer trials."""
     curriculum = config.get("curriculum") if isinstance(config, dict) else None
     if isinstance(curriculum, dict):
-        curriculum.setdefault("hand_over", "last")
+        curriculum.setdefault("hand_over", HAND_OVER[0])
         for stage in curriculum.get("stages") or []:
             if isinstance(stage, dict):
-                stage.setdefault("restart_epsilon", False)
+                stage.setdefault("restart_epsilon", Stage.restart_epsilon)
     return config
 
 

@@ -3,9 +3,13 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Final
 
 from mrbench.errors import ConfigError
+
+# curriculum.hand_over: the network a robot acts with when a stage freezes it, its last
+# (the default, as the paper experiment's trials ran) or its best-evaluated one
+HAND_OVER: Final = ("last", "best")
 
 
 @dataclass(frozen=True)
