@@ -28,6 +28,8 @@ KEYS = {
     "trial_updates",
     "trial_floor_s",
     "floor_ratio",
+    "update_convolutions",
+    "floor_ratio_convolutions_only",
     "assumptions",
 }
 
@@ -134,3 +136,28 @@ def test_the_projection_takes_the_archives_test_runs_and_times_by_hand(tmp_path:
     assert out["measured_floor_ratio"]["none"] == pytest.approx(3600 / floor)
     empty = project(results, 2, [none], tmp_path / "none")
     assert empty["test_run_steps"]["none"] == 500 and empty["measured_trial_s"]["none"] == []
+
+
+def test_the_updates_convolutions_are_timed_at_their_shapes() -> None:
+    from mrbench.bench.measure import convolutions, update_flops
+
+    cfg = compose(["agent.precision=fp32", "agent.replay_capacity=1000"])
+    conv = convolutions(cfg)
+    # batch 32; conv 1: 2 → 32 filters 8×8 over 20×41 outputs, 2·2·64 FLOPs each, forward
+    # and weight gradient online, forward in the target; conv 2: 32 → 32 over 3×13, forward,
+    # weight and input gradient online, forward in the target
+    first = 2 * 2 * 64 * 32 * 32 * 20 * 41
+    second = 2 * 32 * 64 * 32 * 32 * 3 * 13
+    assert conv["gflop"] == pytest.approx((3 * first + 4 * second) / 1e9)
+    assert conv["gflop"] < update_flops(cfg) / 1e9 < conv["gflop"] + 0.02  # + head and loss
+    assert conv["ms"] > 0
+
+
+def test_the_convolutions_only_bound_replaces_each_updates_cost_by_hand() -> None:
+    from mrbench.bench.project import trial_seconds
+
+    none = compose(["+experiment=curriculum", "curriculum=none"])
+    rates = {"3_robots": 10.0, "3_robots_updates": 5.0}
+    # 30,000 steps × (0.1 s + 3 × 0.02 s) + 60 evaluations × 10 × 200 × 2 ms
+    assert trial_seconds(none, rates, 0.002, 200, update_s=0.02) == pytest.approx(4_800 + 240)
+    assert trial_seconds(none, rates, 0.002, 200) == pytest.approx(6_000 + 240)

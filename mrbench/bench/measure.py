@@ -90,6 +90,48 @@ def update_flops(cfg: Any) -> float:
     return counter.get_total_flops()
 
 
+def convolutions(cfg: Any, sync: Callable[[], Any] | None = None) -> dict[str, float]:
+    """One update's convolutions alone, at the shapes and in the precision it runs them:
+    the online network's forward and backward (no input gradient for the first layer: the
+    observation needs none) and the target network's forward. Whatever the update spends
+    beyond these ms is pooling, ReLU, the head, the loss and the optimizer."""
+    agent = _agent(cfg)
+    device, batch = agent.device, int(cfg.agent.batch_size)
+    layers = [m for m in agent.q.features if isinstance(m, torch.nn.Conv2d)]
+    targets = [m for m in agent.target.features if isinstance(m, torch.nn.Conv2d)]
+    shapes: list[tuple[torch.Size, torch.Size]] = []
+    hooks = [
+        m.register_forward_hook(lambda m, a, y: shapes.append((a[0].shape, y.shape)))
+        for m in layers
+    ]
+    agent.greedy(np.zeros((batch, *observation_space_of(cfg).shape), np.uint8))
+    for hook in hooks:
+        hook.remove()
+    form = torch.channels_last if agent.q.channels_last else torch.contiguous_format
+    out_dtype = torch.bfloat16 if agent.bf16 else torch.float32  # conv outputs under autocast
+    inputs, grads = [], []
+    for k, (x_shape, y_shape) in enumerate(shapes):
+        x = torch.randn(x_shape, device=device).contiguous(memory_format=form)
+        inputs.append(x.requires_grad_(k > 0))  # (B, C, H, W) float32
+        grads.append(
+            torch.randn(y_shape, device=device, dtype=out_dtype).contiguous(memory_format=form)
+        )
+
+    def run() -> None:
+        with torch.autocast(device.type, dtype=torch.bfloat16, enabled=agent.bf16):
+            for layer, x, g in zip(layers, inputs, grads, strict=True):
+                layer.zero_grad(set_to_none=True)  # as the update's optimizer does
+                x.grad = None
+                layer(x).backward(g)
+        with torch.no_grad():
+            for layer, x in zip(targets, inputs, strict=True):
+                layer(x)
+
+    with FlopCounterMode(display=False) as counter:
+        run()
+    return {"ms": 1e3 * _time(run, 20, sync=sync), "gflop": counter.get_total_flops() / 1e9}
+
+
 def bench(
     steps: int = 150,
     overrides: list[str] | tuple[str, ...] = (),
@@ -136,6 +178,16 @@ def bench(
         row["of_peak"] = row["gflops"] / (peak16 if name == "bf16" else peak32)
         row["speedup_vs_fp32"] = updates["fp32"]["ms"] / row["ms"]
     results["update"] = updates
+    jobs = paper_jobs(list(overrides))
+    # in the precision the paper experiment runs in (its config pins one)
+    precision = choose_precision(str(jobs[0].agent.precision), device, cpu_info())[0]
+    conv = convolutions(conf(small, f"agent.precision={precision}"), sync)
+    conv |= {
+        "precision": precision,
+        "of_update": conv["ms"] / updates[precision]["ms"],
+        "of_peak": conv["gflop"] / conv["ms"] * 1e3 / (peak16 if precision == "bf16" else peak32),
+    }
+    results["update_convolutions"] = conv
 
     # acting and evaluation
     agent = _agent(cfg)
@@ -169,9 +221,7 @@ def bench(
 
     # short real trials: env steps per second with and without the updates, alone, on
     # every core at once (as the joblib launcher runs trials), and one trial on two threads
-    jobs = paper_jobs(list(overrides))
     teams = casts(jobs)
-    # in the precision the paper experiment runs in (its config pins one)
     trial_conf = [o for o in overrides if not o.startswith("agent.precision=")]
     trial_conf.append(f"agent.precision={jobs[0].agent.precision}")
     results["trial_steps_per_s"] = trial_rates(trial_conf, steps, 1, teams)

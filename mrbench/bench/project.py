@@ -40,16 +40,22 @@ def casts(jobs: list[Any]) -> list[list[str]]:
 
 
 def trial_seconds(
-    c: Any, rates: dict[str, float], test_step_s: float, test_run_steps: float
+    c: Any,
+    rates: dict[str, float],
+    test_step_s: float,
+    test_run_steps: float,
+    update_s: float | None = None,
 ) -> float:
     """One trial of config `c` at the measured rates, its test runs lasting
-    `test_run_steps` steps on average."""
+    `test_run_steps` steps on average; `update_s` replaces the measured cost of one
+    robot's update (what a trial would take if each update cost only that)."""
     seconds = 0.0
     for stage in stages(c.curriculum, list(c.robots.agents), int(c.train.steps)):
         n = len(stage.present)  # a team `casts` measured
         step_s = 1 / rates[f"{n}_robots"]
-        update_s = (1 / rates[f"{n}_robots_updates"] - step_s) / n  # one robot's update
-        seconds += stage.steps * (step_s + update_s * len(stage.learning))
+        measured = (1 / rates[f"{n}_robots_updates"] - step_s) / n  # one robot's update
+        one = measured if update_s is None else update_s
+        seconds += stage.steps * (step_s + one * len(stage.learning))
     runs = int(c.train.eval_runs)
     return seconds + len(evaluation_steps(c)) * runs * test_run_steps * test_step_s
 
@@ -121,6 +127,7 @@ def project(
     rates = results["trial_steps_per_s_all_cores"]  # every core busy, as under joblib
     test_step_s = rates["eval_ms_per_test_step"] / 1e3
     peaks = results["matmul_peak_gflops_per_core"]
+    convolutions = results.get("update_convolutions")  # the update's convolutions alone
     out: dict[str, Any] = {k: {} for k in PROJECTION_KEYS}
     conditions = {str(c.curriculum.name): c for c in jobs}  # the seeds' trials cost the same
     for name, c in conditions.items():
@@ -138,6 +145,9 @@ def project(
         out["trial_updates"][name] = updates
         out["trial_floor_s"][name] = floor
         out["floor_ratio"][name] = seconds / floor
+        if convolutions:  # the most any change can gain that keeps these conv kernels
+            bound = trial_seconds(c, rates, test_step_s, steps, convolutions["ms"] / 1e3)
+            out["floor_ratio_convolutions_only"][name] = bound / floor
         out["archived_trials"][name] = len(folders)
         out["measured_trial_s"][name] = walls
         out["measured_floor_ratio"][name] = statistics.median(walls) / floor if walls else None
@@ -152,8 +162,10 @@ def project(
         f"precision; test runs last test_run_steps steps (the mean of the archive's trials "
         f"of the same config under {archive}, else the full {int(jobs[0].test.max_steps)}; "
         "projected_trial_worst_s takes the full length); update cost = measured difference "
-        "between short trials with and without updates; measured_trial_s: the archive's "
-        "trials that ran in one go on this CPU model and flags in this precision, start to end"
+        "between short trials with and without updates; floor_ratio_convolutions_only: the "
+        "same with each update costing only its convolutions, timed alone; "
+        "measured_trial_s: the archive's trials that ran in one go on this CPU model and "
+        "flags in this precision, start to end"
     )
     return out
 
@@ -165,6 +177,7 @@ PROJECTION_KEYS = (
     "trial_updates",
     "trial_floor_s",
     "floor_ratio",
+    "floor_ratio_convolutions_only",
     "archived_trials",
     "measured_trial_s",
     "measured_floor_ratio",

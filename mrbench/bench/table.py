@@ -24,6 +24,13 @@ def table(results: dict[str, Any]) -> str:
             f"  {name:15s} {row['ms']:7.2f} ms  {row['gflops']:6.1f} GFLOP/s  "
             f"{100 * row['of_peak']:5.1f} % of peak  ×{row['speedup_vs_fp32']:.2f} vs fp32"
         )
+    conv = results.get("update_convolutions")
+    if conv:
+        lines.append(
+            f"  its convolutions alone ({conv['precision']}, {conv['gflop']:.2f} GFLOP): "
+            f"{conv['ms']:.2f} ms, {100 * conv['of_update']:.0f} % of the update, "
+            f"{100 * conv['of_peak']:.0f} % of peak"
+        )
     greedy = ", ".join(
         f"batch {k.removeprefix('batch_')} {ms:.2f} ms"
         for k, ms in results["greedy_forward_ms"].items()
@@ -68,6 +75,9 @@ def table(results: dict[str, Any]) -> str:
             f"floor {floor / 60:.0f} min ({results['trial_updates'][name]:,} updates at the "
             f"matmul peak), floor_ratio {results['floor_ratio'][name]:.2f}"
         )
+        bound = results.get("floor_ratio_convolutions_only", {}).get(name)
+        if bound:
+            lines.append(f"  with updates costing only their convolutions: floor_ratio {bound:.2f}")
         walls = results["measured_trial_s"][name]
         if walls:
             lines.append(
