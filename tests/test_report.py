@@ -126,6 +126,10 @@ def test_verdicts_follow_the_data(store: Path, tmp_path: Path) -> None:
     # n = 2 against 2 cannot reach p < 0.05 with Mann–Whitney: inconclusive, P = 1.00
     assert "(c) the curriculum speeds learning up: **inconclusive**" in summary
     assert "P(curriculum learns faster) = 1.00" in summary
+    # final scores (last 3 evaluations): with 450, 456.7; without 150, 170; 2.80 × √(4.71²/2
+    # + 14.14²/2) = 29.5 steps detectable with 80 % power
+    assert "differ by +293.3 steps (with − without)" in summary
+    assert "(sd 4.7 and 14.1)" in summary and "finds a difference of 29.5 steps" in summary
 
     flipped = tmp_path / "flipped"
     make_trial(flipped, "curriculum=none", 0, [1, 2, 8, 9], [10, 4, 2, 2], [50, 100, 150, 200])

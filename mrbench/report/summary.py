@@ -13,7 +13,13 @@ from scipy.stats import spearmanr
 from mrbench.report import figures, stages
 from mrbench.report.aggregate import Condition, Experiment
 from mrbench.report.settings import settings
-from mrbench.report.stats import first_reaching, iqm, prob_improvement
+from mrbench.report.stats import (
+    detectable_difference,
+    first_reaching,
+    iqm,
+    prob_improvement,
+    seeds_needed,
+)
 
 # SPEC §2: our defaults where the paper is silent, as config keys.
 ASSUMPTIONS: Final = [
@@ -173,6 +179,22 @@ def verdict_curriculum(with_c: Condition | None, without: Condition | None) -> t
     return ("reproduced" if comp.probability > 0.5 else "not reproduced"), numbers
 
 
+def _power(with_c: np.ndarray, without: np.ndarray) -> str:
+    """What these seeds can tell apart: the difference of mean final scores a two-sided
+    test finds with 80 % power at their spread, and the seeds the measured one needs."""
+    alpha = settings().alpha
+    difference = float(np.mean(with_c) - np.mean(without))
+    needed = seeds_needed(with_c, without, difference, alpha)
+    return (
+        f"power: the mean final scores differ by {difference:+.1f} steps (with − without); "
+        f"with these spreads (sd {np.std(with_c, ddof=1):.1f} and "
+        f"{np.std(without, ddof=1):.1f}) and n = {len(with_c)} vs {len(without)}, a two-sided "
+        f"test at {alpha:g} finds a difference of "
+        f"{detectable_difference(with_c, without, alpha):.1f} steps with 80 % power "
+        f"(normal approximation); the measured one would need {needed:.0f} seeds per condition"
+    )
+
+
 # --- the document ----------------------------------------------------------------------
 
 
@@ -255,6 +277,7 @@ def write(
             f"- P(curriculum > no curriculum) on final scores: {comp.probability:.2f} "
             f"(Mann–Whitney p = {comp.p_value:.3f})"
         )
+        lines.append(f"- {_power(final_scores(with_c), final_scores(without))}")
     lines += ["", "## Verdicts", ""]
     walls = (
         verdict_walls_first(fig6)

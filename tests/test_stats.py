@@ -1,0 +1,44 @@
+"""The report's statistics over seeds, against values computed by hand."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from mrbench.report.stats import (
+    detectable_difference,
+    first_reaching,
+    iqm,
+    prob_improvement,
+    seeds_needed,
+)
+
+
+def test_the_iqm_is_the_mean_of_the_middle_half() -> None:
+    est = iqm(np.array([0.0, 10.0, 20.0, 1000.0]))  # the middle half: 10, 20
+    assert est.value == 15.0 and est.n == 4
+    assert est.low <= est.value <= est.high
+    assert math.isnan(iqm(np.array([5.0])).low)  # one seed: no interval
+
+
+def test_p_improvement_counts_pairs_and_ties_half() -> None:
+    comp = prob_improvement(np.array([3.0, 1.0]), np.array([2.0, 1.0]))
+    # pairs (x > y): 3>2, 3>1, 1=1 (half), 1<2 → 2.5 of 4
+    assert comp.probability == 2.5 / 4 and (comp.n_x, comp.n_y) == (2, 2)
+
+
+def test_the_first_step_reaching_a_level() -> None:
+    steps, values = np.array([100, 200, 300]), np.array([50.0, 400.0, 500.0])
+    assert first_reaching(steps, values, 400) == 200
+    assert math.isnan(first_reaching(steps, values, 600))
+
+
+def test_the_detectable_difference_and_the_seeds_needed_by_hand() -> None:
+    x, y = np.array([0.0, 2.0]), np.array([1.0, 3.0])  # each sample variance 2
+    z = 1.959964 + 0.841621  # two-sided 5 %, power 80 %
+    assert detectable_difference(x, y, 0.05) == pytest.approx(z * math.sqrt(2 / 2 + 2 / 2))
+    assert seeds_needed(x, y, 1.0, 0.05) == math.ceil(z**2 * 4)  # 31.4 → 32
+    assert seeds_needed(x, y, 0.0, 0.05) == math.inf
+    assert math.isnan(detectable_difference(x[:1], y, 0.05))
