@@ -130,6 +130,10 @@ def test_verdicts_follow_the_data(store: Path, tmp_path: Path) -> None:
     # + 14.14²/2) = 29.5 steps detectable with 80 % power
     assert "differ by +293.3 steps (with − without)" in summary
     assert "(sd 4.7 and 14.1)" in summary and "finds a difference of 29.5 steps" in summary
+    # without: last evaluations 100, 150, 200 and 120, 170, 220: variance of their mean
+    # 2,500 / 3 each, against 200 between the finals 150 and 170: 417 %; with: (2,500 / 3 +
+    # 1,033.3 / 3) / 2 = 588.9 against 22.2: 2,650 %
+    assert "accounts for 2650 % (with curriculum) and 417 % (without)" in summary
 
     flipped = tmp_path / "flipped"
     make_trial(flipped, "curriculum=none", 0, [1, 2, 8, 9], [10, 4, 2, 2], [50, 100, 150, 200])

@@ -73,13 +73,29 @@ def _values(exp: Experiment, key: str) -> str:
     return " / ".join(seen)
 
 
+def _last_evaluations(cond: Condition) -> list[pd.Series]:
+    """Per trial: the mean test-run steps of its last `final_evals` evaluations with all
+    robots."""
+    return [
+        figures.eval_means(t).query("~solo")["steps"].iloc[-settings().final_evals :]
+        for t in cond.trials
+    ]
+
+
 def final_scores(cond: Condition) -> np.ndarray:
     """Per trial: the mean test-run steps of its last evaluations with all robots."""
-    scores = []
-    for t in cond.trials:
-        df = figures.eval_means(t)
-        scores.append(df[~df["solo"]]["steps"].iloc[-settings().final_evals :].mean())
-    return np.array(scores)
+    return np.array([last.mean() for last in _last_evaluations(cond)])
+
+
+def evaluation_noise_share(cond: Condition) -> float:
+    """How much of the seeds' variance of final scores the spread between a trial's own
+    last evaluations explains: the variance of their mean, averaged over trials, over the
+    variance between the trials' final scores (NaN below two trials or two evaluations)."""
+    lasts = _last_evaluations(cond)
+    if len(lasts) < 2 or min(len(last) for last in lasts) < 2:
+        return float("nan")
+    within = np.mean([last.var(ddof=1) / len(last) for last in lasts])
+    return float(within / np.var(final_scores(cond), ddof=1))
 
 
 def finals_by_seed(exp: Experiment) -> dict[str, dict[int, float]]:
@@ -278,6 +294,12 @@ def write(
             f"(Mann–Whitney p = {comp.p_value:.3f})"
         )
         lines.append(f"- {_power(final_scores(with_c), final_scores(without))}")
+        lines.append(
+            f"- the spread between a trial's last {settings().final_evals} evaluations "
+            f"accounts for {100 * evaluation_noise_share(with_c):.0f} % (with curriculum) "
+            f"and {100 * evaluation_noise_share(without):.0f} % (without) of the variance of "
+            "final scores between seeds: the rest is between the seeds' policies"
+        )
     lines += ["", "## Verdicts", ""]
     walls = (
         verdict_walls_first(fig6)
