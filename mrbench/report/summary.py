@@ -95,7 +95,12 @@ def evaluation_noise_share(cond: Condition) -> float:
     if len(lasts) < 2 or min(len(last) for last in lasts) < 2:
         return float("nan")
     within = np.mean([last.var(ddof=1) / len(last) for last in lasts])
-    return float(within / np.var(final_scores(cond), ddof=1))
+    between = np.var(final_scores(cond), ddof=1)
+    return float(within / between) if between > 0 else float("nan")
+
+
+def _percent(share: float) -> str:
+    return "– (cannot be split)" if np.isnan(share) else f"{100 * share:.0f} %"
 
 
 def finals_by_seed(exp: Experiment) -> dict[str, dict[int, float]]:
@@ -296,8 +301,8 @@ def write(
         lines.append(f"- {_power(final_scores(with_c), final_scores(without))}")
         lines.append(
             f"- the spread between a trial's last {settings().final_evals} evaluations "
-            f"accounts for {100 * evaluation_noise_share(with_c):.0f} % (with curriculum) "
-            f"and {100 * evaluation_noise_share(without):.0f} % (without) of the variance of "
+            f"accounts for {_percent(evaluation_noise_share(with_c))} (with curriculum) "
+            f"and {_percent(evaluation_noise_share(without))} (without) of the variance of "
             "final scores between seeds: the rest is between the seeds' policies"
         )
     lines += ["", "## Verdicts", ""]
