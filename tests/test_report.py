@@ -7,6 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 import yaml
@@ -46,6 +47,7 @@ def make_trial(
             "multi_step": steps,
             "stage": "all",
             "present": AGENTS,
+            "steps": 500,  # the window's length
             "wall": wall,
             "robot": robot,
         }
@@ -200,6 +202,27 @@ def test_the_stage_tables_pool_each_seeds_stage_mean(store: Path) -> None:
     axis = stages.by_axis(exp, [0, 1000, 2000]).set_index(["condition", "axis"])
     # evaluations at 500 and 1,000 fall in (0, 1,000]: seed 0 mean 75, seed 1 95 → 85
     assert axis.loc[("curriculum=none", "env_step"), "(0, 1,000]"].startswith("85.0 [")
+
+
+def test_collisions_count_against_each_robots_own_learning_steps(tmp_path: Path) -> None:
+    from mrbench.report import stages
+
+    folder = make_trial(tmp_path / "runs", "curriculum=slow_first", 0, [0] * 4, [0] * 4, [100] * 4)
+    train = pd.read_csv(folder / "train.csv")
+    train["stage"] = ["slow_alone", "slow_alone", "slow_frozen", "all_learning"]
+    train["present"] = ["slow", "slow", AGENTS, AGENTS]
+    train["wall_slow"] = [6, 4, 100, 2]  # window 3: frozen, so not one of its learning windows
+    train["robot_slow"] = [0, 0, 100, 3]
+    train["wall_fast_1"] = [np.nan, np.nan, 8, 2]  # absent while the slow robot learns alone
+    train["robot_fast_1"] = [np.nan, np.nan, 1, 3]
+    train.to_csv(folder / "train.csv", index=False)
+    exp = load([tmp_path / "runs"])["exp"]
+    table = stages.own_learning(exp, [1000]).set_index(["robot", "its learning steps"])
+    assert table.loc[("slow", "first 1,000"), "wall / window"] == "5.0"  # (6 + 4) / 2
+    assert table.loc[("slow", "all"), "wall / window"] == "4.0"  # (6 + 4 + 2) / 3
+    assert table.loc[("slow", "all"), "robot / window"] == "1.0"  # (0 + 0 + 3) / 3
+    assert table.loc[("fast_1", "first 1,000"), "wall / window"] == "5.0"  # its two: 8, 2
+    assert table.loc[("fast_1", "all"), "robot / window"] == "2.0"
 
 
 @pytest.mark.parametrize("hand_over", ["last", "best"])

@@ -5,6 +5,7 @@ Tables (one row per condition × stage, or × stage × robot), pooled over seeds
 of per-seed values with a 95 % bootstrap interval over seeds:
 - test runs: mean test-run steps, and who ended them (`ended_by`) and how (`end`);
 - training: collisions per window, per robot, and the robot's ε (frozen robots act greedily);
+- the same against each robot's own learning steps, so the conditions compare as learners;
 - the slow robot's greedy skill: its solo test runs at the end of stage 1, how often it
   ends the three-robot test runs while frozen, and after it learns again;
 - per seed, the network the slow robot is frozen with against the trial's final score.
@@ -183,6 +184,41 @@ def hand_over(exp: Experiment, slow: str, finals: dict[str, dict[int, float]]) -
                     ),
                 }
             )
+    return pd.DataFrame(rows)
+
+
+def own_learning(exp: Experiment, spans: list[int]) -> pd.DataFrame:
+    """Per condition and robot: collisions per training window over the robot's first
+    `spans` learning steps (and over all of them), counted in its own learning steps, so
+    the two conditions compare as learners: does a robot learn faster alone first (the
+    slow one, §4.2's first reason), or beside a frozen slow robot (the fast ones, its
+    second)? Windows where the robot is frozen or absent do not count."""
+    rows = []
+    for cond in exp.conditions.values():
+        for a in cond.trials[0].config["robots"]["agents"]:
+            for span in [*spans, None]:
+                wall, robot = [], []
+                for t in cond.trials:
+                    tr = t.train
+                    present = tr["present"].astype(str).str.split(",").map(lambda p, a=a: a in p)
+                    learning = tr["stage"].map(lambda st, a=a, c=cond: _learning(c, st, a))
+                    tr = tr[present & learning]
+                    if span is not None:
+                        tr = tr[tr["steps"].cumsum() <= span]
+                    if not tr.empty:
+                        wall.append(_column(tr, f"wall_{a}").mean())
+                        robot.append(_column(tr, f"robot_{a}").mean())
+                if wall:
+                    rows.append(
+                        {
+                            "condition": cond.name,
+                            "robot": a,
+                            "its learning steps": "all" if span is None else f"first {span:,}",
+                            "n": len(wall),
+                            "wall / window": _band(wall),
+                            "robot / window": _band(robot),
+                        }
+                    )
     return pd.DataFrame(rows)
 
 

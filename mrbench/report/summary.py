@@ -348,6 +348,10 @@ def _stage_section(exp: Experiment) -> list[str]:
         "",
         *stages.markdown(stages.training(exp)),
         "",
+        "### Collisions per window against each robot's own learning steps",
+        "",
+        *stages.markdown(stages.own_learning(exp, _stage_lengths(exp))),
+        "",
         f"### The slow robot (`{slow}`): first and last evaluation of each stage",
         "",
         *stages.markdown(stages.slow_skill(exp, slow)),
@@ -357,6 +361,19 @@ def _stage_section(exp: Experiment) -> list[str]:
         *stages.markdown(stages.by_axis(exp, edges)),
         *_hand_over_section(exp, slow),
     ]
+
+
+def _stage_lengths(exp: Experiment) -> list[int]:
+    """The lengths of the curricula's fixed stages (10,000 alone, 6,000 frozen): the spans
+    of learning steps over which the conditions' learners are compared."""
+    return sorted(
+        {
+            int(s["steps"])
+            for c in exp.conditions.values()
+            for s in c.trials[0].config["curriculum"]["stages"]
+            if s["steps"]
+        }
+    )
 
 
 def _hand_over_section(exp: Experiment, slow: str) -> list[str]:
