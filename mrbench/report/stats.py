@@ -92,7 +92,7 @@ def first_reaching(steps: np.ndarray, values: np.ndarray, threshold: float) -> f
     return float(np.asarray(steps)[hit[0]]) if len(hit) else float("nan")
 
 
-# z of a two-sided test's level and of the power, for the normal approximation below
+# the power at which the two functions below size a two-sided test (normal approximation)
 POWER: Final[float] = 0.8
 
 
