@@ -46,6 +46,11 @@ def _learning(cond: Condition, stage: str, robot: str) -> bool:
     return True
 
 
+def _present(table: pd.DataFrame, robot: str) -> pd.Series:
+    """Which rows (training windows) of a trial's table the robot was in the arena for."""
+    return table["present"].astype(str).str.split(",").map(lambda p: robot in p)
+
+
 def _stages(cond: Condition) -> list[str]:
     """The condition's stage names in the order its trials went through them."""
     return list(dict.fromkeys(cond.trials[0].train["stage"]))
@@ -91,8 +96,7 @@ def training(exp: Experiment) -> pd.DataFrame:
                 wall, robot, eps = [], [], []
                 for t in cond.trials:
                     tr = t.train[t.train["stage"] == stage]
-                    present = tr["present"].astype(str).str.split(",").map(lambda p, a=a: a in p)
-                    tr = tr[present]
+                    tr = tr[_present(tr, a)]
                     if tr.empty:
                         continue
                     wall.append(_column(tr, f"wall_{a}").mean())
@@ -200,9 +204,8 @@ def own_learning(exp: Experiment, spans: list[int]) -> pd.DataFrame:
                 wall, robot = [], []
                 for t in cond.trials:
                     tr = t.train
-                    present = tr["present"].astype(str).str.split(",").map(lambda p, a=a: a in p)
                     learning = tr["stage"].map(lambda st, a=a, c=cond: _learning(c, st, a))
-                    tr = tr[present & learning]
+                    tr = tr[_present(tr, a) & learning]
                     if span is not None:
                         tr = tr[tr["steps"].cumsum() <= span]
                     if not tr.empty:
