@@ -38,7 +38,7 @@ def test_the_first_step_reaching_a_level() -> None:
 def test_the_detectable_difference_and_the_seeds_needed_by_hand() -> None:
     x, y = np.array([0.0, 2.0]), np.array([1.0, 3.0])  # each sample variance 2
     z = 1.959964 + 0.841621  # two-sided 5 %, power 80 %
-    assert detectable_difference(x, y, 0.05) == pytest.approx(z * math.sqrt(2 / 2 + 2 / 2))
-    assert seeds_needed(x, y, 1.0, 0.05) == math.ceil(z**2 * 4)  # 31.4 → 32
-    assert seeds_needed(x, y, 0.0, 0.05) == math.inf
-    assert math.isnan(detectable_difference(x[:1], y, 0.05))
+    assert detectable_difference(x, y, 0.05, 0.8) == pytest.approx(z * math.sqrt(2 / 2 + 2 / 2))
+    assert seeds_needed(x, y, 1.0, 0.05, 0.8) == math.ceil(z**2 * 4)  # 31.4 → 32
+    assert seeds_needed(x, y, 0.0, 0.05, 0.8) == math.inf
+    assert math.isnan(detectable_difference(x[:1], y, 0.05, 0.8))

@@ -16,6 +16,7 @@ class ReportSettings:
     final_evals: int
     late_part: int
     alpha: float
+    power: float
     paper_experiment: str
     paper_seeds: int
     paper_conditions: list[str]

@@ -92,31 +92,29 @@ def first_reaching(steps: np.ndarray, values: np.ndarray, threshold: float) -> f
     return float(np.asarray(steps)[hit[0]]) if len(hit) else float("nan")
 
 
-# the power at which the two functions below size a two-sided test (normal approximation)
-POWER: Final[float] = 0.8
-
-
 def _z_sum(alpha: float, power: float) -> float:
     return float(stats.norm.ppf(1 - alpha / 2) + stats.norm.ppf(power))
 
 
-def detectable_difference(x: np.ndarray, y: np.ndarray, alpha: float) -> float:
-    """The smallest difference of means a two-sided test at `alpha` finds with 80 % power,
+def detectable_difference(x: np.ndarray, y: np.ndarray, alpha: float, power: float) -> float:
+    """The smallest difference of means a two-sided test at `alpha` finds with `power`,
     with these spreads and sizes (normal approximation): what n seeds can tell apart."""
     x, y = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
     if len(x) < 2 or len(y) < 2:
         return float("nan")
     se = np.sqrt(x.var(ddof=1) / len(x) + y.var(ddof=1) / len(y))
-    return _z_sum(alpha, POWER) * float(se)
+    return _z_sum(alpha, power) * float(se)
 
 
-def seeds_needed(x: np.ndarray, y: np.ndarray, difference: float, alpha: float) -> float:
-    """Seeds per condition for that test to find `difference` with 80 % power, with
-    these spreads (normal approximation); inf for no difference."""
+def seeds_needed(
+    x: np.ndarray, y: np.ndarray, difference: float, alpha: float, power: float
+) -> float:
+    """Seeds per condition for that test to find `difference` with `power`, with these
+    spreads (normal approximation); inf for no difference."""
     x, y = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
     if len(x) < 2 or len(y) < 2:
         return float("nan")
     if difference == 0:
         return float("inf")
     spread = x.var(ddof=1) + y.var(ddof=1)
-    return float(np.ceil(_z_sum(alpha, POWER) ** 2 * spread / difference**2))
+    return float(np.ceil(_z_sum(alpha, power) ** 2 * spread / difference**2))

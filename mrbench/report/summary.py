@@ -202,17 +202,18 @@ def verdict_curriculum(with_c: Condition | None, without: Condition | None) -> t
 
 def _power(with_c: np.ndarray, without: np.ndarray) -> str:
     """What these seeds can tell apart: the difference of mean final scores a two-sided
-    test finds with 80 % power at their spread, and the seeds the measured one needs."""
-    alpha = settings().alpha
+    test finds at `power` with their spread, and the seeds the measured one needs."""
+    alpha, power = settings().alpha, settings().power
     difference = float(np.mean(with_c) - np.mean(without))
-    needed = seeds_needed(with_c, without, difference, alpha)
+    needed = seeds_needed(with_c, without, difference, alpha, power)
     return (
         f"power: the mean final scores differ by {difference:+.1f} steps (with − without); "
         f"with these spreads (sd {np.std(with_c, ddof=1):.1f} and "
         f"{np.std(without, ddof=1):.1f}) and n = {len(with_c)} vs {len(without)}, a two-sided "
         f"test at {alpha:g} finds a difference of "
-        f"{detectable_difference(with_c, without, alpha):.1f} steps with 80 % power "
-        f"(normal approximation); the measured one would need {needed:.0f} seeds per condition"
+        f"{detectable_difference(with_c, without, alpha, power):.1f} steps with "
+        f"{100 * power:g} % power (normal approximation); the measured one would need "
+        f"{needed:.0f} seeds per condition"
     )
 
 

@@ -4,6 +4,7 @@ target_steps: 400       # "steps to reach a mean test-run length of" this (both 
 final_evals: 3          # a trial's final score: its last this many three-robot evaluations
 late_part: 3            # "late" evaluations: the last 1/3 of them (overtakes verdict)
 alpha: 0.05             # Mann–Whitney p below this: a verdict, above: inconclusive
+power: 0.8              # the power at which summary.md sizes what the seeds can detect
 paper_experiment: curriculum   # the experiment whose seeds are the paper's
 paper_seeds: 10                # seeds 0–9 (§4.2)
 paper_conditions: [none, slow_first]   # its conditions; others (the variants) are extra
