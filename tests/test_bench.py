@@ -28,6 +28,8 @@ KEYS = {
     "trial_updates",
     "trial_floor_s",
     "floor_ratio",
+    "floor_ratio_needed_work",
+    "update_gflop_whole_image",
     "update_convolutions",
     "floor_ratio_convolutions_only",
     "assumptions",
@@ -48,7 +50,9 @@ def test_bench_writes_every_key(tmp_path: Path) -> None:
     assert set(results) >= KEYS
     assert set(results["update"]) == {"fp32", "bf16", "fp32_together_3"}
     assert set(results["camera"]) == {"pybullet", "raycast"}
-    assert results["update_gflop"] == pytest.approx(1.312, abs=0.01)  # batch 32: fwd + bwd + target
+    # batch 32: fwd + bwd + target; on 25 × 45 of the 27 × 48 image (test_bench_flops_by_hand)
+    assert results["update_gflop_whole_image"] == pytest.approx(1.312, abs=0.01)
+    assert results["update_gflop"] == pytest.approx(0.941, abs=0.01)
     assert "projected_full_experiment_s" in proc.stdout
 
 
@@ -119,7 +123,8 @@ def test_the_projection_takes_the_archives_test_runs_and_times_by_hand(tmp_path:
     _archived_trial(tmp_path, other, 3, [500], **here)  # another arena: not this experiment
     results = {
         "matmul_peak_gflops_per_core": {"fp32": 40.0, "bf16": 80.0},
-        "update_gflop": 1.0,
+        "update_gflop": 0.5,
+        "update_gflop_whole_image": 1.0,
         "trial_steps_per_s_all_cores": {"3_robots": 10.0, "3_robots_updates": 5.0}
         | {"eval_ms_per_test_step": 2.0},
     }
@@ -132,6 +137,7 @@ def test_the_projection_takes_the_archives_test_runs_and_times_by_hand(tmp_path:
     assert out["projected_full_experiment_s"] == pytest.approx(6_240)  # 2 trials, 2 cores
     floor = 88_500 * 1.0 / 40.0
     assert out["trial_floor_s"]["none"] == floor
+    assert out["floor_ratio_needed_work"]["none"] == pytest.approx(6_240 / (floor / 2))
     assert out["measured_trial_s"]["none"] == [3600.0]  # seed 0 only: one go, this CPU
     assert out["measured_floor_ratio"]["none"] == pytest.approx(3600 / floor)
     empty = project(results, 2, [none], tmp_path / "none")
@@ -143,13 +149,16 @@ def test_the_updates_convolutions_are_timed_at_their_shapes() -> None:
 
     cfg = compose(["agent.precision=fp32", "agent.replay_capacity=1000"])
     conv = convolutions(cfg)
-    # batch 32; conv 1: 2 → 32 filters 8×8 over 20×41 outputs, 2·2·64 FLOPs each, forward
-    # and weight gradient online, forward in the target; conv 2: 32 → 32 over 3×13, forward,
-    # weight and input gradient online, forward in the target
-    first = 2 * 2 * 64 * 32 * 32 * 20 * 41
-    second = 2 * 32 * 64 * 32 * 32 * 3 * 13
-    assert conv["gflop"] == pytest.approx((3 * first + 4 * second) / 1e9)
-    assert conv["gflop"] < update_flops(cfg) / 1e9 < conv["gflop"] + 0.02  # + head and loss
+    # batch 32; conv 1: 2 → 32 filters 8×8, 2·2·64 FLOPs per output, forward and weight
+    # gradient online, forward in the target; conv 2: 32 → 32, forward, weight and input
+    # gradient online, forward in the target. On the 25 × 45 the Q-values depend on, conv 1
+    # has 18×38 outputs and conv 2 2×12; on the whole 27 × 48, 20×41 and 3×13.
+    per_output = (2 * 2 * 64 * 32 * 32, 2 * 32 * 64 * 32 * 32)
+    used = per_output[0] * 18 * 38 * 3 + per_output[1] * 2 * 12 * 4
+    whole = per_output[0] * 20 * 41 * 3 + per_output[1] * 3 * 13 * 4
+    assert conv["gflop"] == pytest.approx(used / 1e9)
+    assert used / 1e9 < update_flops(cfg) / 1e9 < used / 1e9 + 0.02  # + head and loss
+    assert whole / 1e9 < update_flops(cfg, crop=False) / 1e9 < whole / 1e9 + 0.02
     assert conv["ms"] > 0
 
 

@@ -83,8 +83,11 @@ def _agent(cfg: Any, seed: int = 0) -> DQNAgent:
     return agent
 
 
-def update_flops(cfg: Any) -> float:
+def update_flops(cfg: Any, crop: bool = True) -> float:
+    """One update's FLOPs; `crop=False`: on the whole image, as the paper's network computes
+    it (its pools drop the last rows and columns a cropped update leaves out)."""
     agent = _agent(cfg)
+    agent.q.crop = agent.target.crop = crop
     with FlopCounterMode(display=False) as counter:
         agent.update()
     return counter.get_total_flops()
@@ -164,7 +167,8 @@ def bench(
     small = "agent.replay_capacity=1000"
     cfg = conf(small)
     flops = update_flops(cfg)
-    results["update_gflop"] = flops / 1e9
+    results["update_gflop"] = flops / 1e9  # what an update computes (the used image part)
+    results["update_gflop_whole_image"] = update_flops(cfg, crop=False) / 1e9  # the floor's
     updates = {}
     for precision in ("fp32", "bf16"):
         agent = _agent(conf(small, f"agent.precision={precision}"))

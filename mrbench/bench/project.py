@@ -136,7 +136,11 @@ def project(
         steps = mean_test_run_steps(folders) or worst
         precision = choose_precision(str(c.agent.precision), str(c.device), cpu_info())[0]
         updates = trial_updates(c)
-        floor = floor_seconds(updates, results["update_gflop"], peaks, precision)
+        # the floor of issue 13: each update as the paper's network computes it, on the
+        # whole image; floor_ratio_needed_work: on the part of it the Q-values depend on
+        whole = results.get("update_gflop_whole_image", results["update_gflop"])
+        floor = floor_seconds(updates, whole, peaks, precision)
+        needed = floor_seconds(updates, results["update_gflop"], peaks, precision)
         seconds = trial_seconds(c, rates, test_step_s, steps)
         walls = wall_seconds_here(folders, precision)
         out["projected_trial_s"][name] = seconds
@@ -145,6 +149,7 @@ def project(
         out["trial_updates"][name] = updates
         out["trial_floor_s"][name] = floor
         out["floor_ratio"][name] = seconds / floor
+        out["floor_ratio_needed_work"][name] = seconds / needed
         if convolutions:  # the most any change can gain that keeps these conv kernels
             bound = trial_seconds(c, rates, test_step_s, steps, convolutions["ms"] / 1e3)
             out["floor_ratio_convolutions_only"][name] = bound / floor
@@ -163,7 +168,10 @@ def project(
         f"of the same config under {archive}, else the full {int(jobs[0].test.max_steps)}; "
         "projected_trial_worst_s takes the full length); update cost = measured difference "
         "between short trials with and without updates; floor_ratio_convolutions_only: the "
-        "same with each update costing only its convolutions, timed alone; "
+        "same with each update costing only its convolutions, timed alone; trial_floor_s: "
+        "updates × update_gflop_whole_image (the paper's network on the whole image) at "
+        "the matmul peak; floor_ratio_needed_work: against updates × update_gflop (the "
+        "image part the Q-values depend on, which is what the update computes); "
         "measured_trial_s: the archive's trials that ran in one go on this CPU model and "
         "flags in this precision, start to end"
     )
@@ -177,6 +185,7 @@ PROJECTION_KEYS = (
     "trial_updates",
     "trial_floor_s",
     "floor_ratio",
+    "floor_ratio_needed_work",
     "floor_ratio_convolutions_only",
     "archived_trials",
     "measured_trial_s",

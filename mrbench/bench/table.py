@@ -17,7 +17,9 @@ def table(results: dict[str, Any]) -> str:
         f"{info.get('why', '')}",
         f"matmul peak per core: fp32 {results['matmul_peak_gflops_per_core']['fp32']:.0f} GFLOP/s, "
         f"bf16 {results['matmul_peak_gflops_per_core']['bf16']:.0f} GFLOP/s",
-        f"DQN update ({results['update_gflop']:.2f} GFLOP):",
+        f"DQN update ({results['update_gflop']:.2f} GFLOP; "
+        f"{results.get('update_gflop_whole_image', results['update_gflop']):.2f} "
+        "on the whole image):",
     ]
     for name, row in u.items():
         lines.append(
@@ -73,8 +75,11 @@ def table(results: dict[str, Any]) -> str:
             f"{results['test_run_steps'][name]:.0f} steps "
             f"({results['projected_trial_worst_s'][name] / 60:.0f} min with full ones); "
             f"floor {floor / 60:.0f} min ({results['trial_updates'][name]:,} updates at the "
-            f"matmul peak), floor_ratio {results['floor_ratio'][name]:.2f}"
+            f"matmul peak, whole image), floor_ratio {results['floor_ratio'][name]:.2f}"
         )
+        needed = results.get("floor_ratio_needed_work", {}).get(name)
+        if needed:
+            lines.append(f"  against the work the Q-values need: floor_ratio {needed:.2f}")
         bound = results.get("floor_ratio_convolutions_only", {}).get(name)
         if bound:
             lines.append(f"  with updates costing only their convolutions: floor_ratio {bound:.2f}")

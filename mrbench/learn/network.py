@@ -13,6 +13,11 @@ class QNetwork(nn.Module):
 
     conv filters@kernel² stride 1 → pool → conv → pool → flatten → FC hidden → A, ReLU after
     each hidden stage (SPEC §2). Max-pool and ReLU commute, so pooling first is exact.
+    Each max-pool floors, so it drops its input's last row or column where that is odd, and
+    no Q-value depends on the image's last rows and columns (27 × 48 → only 25 × 45 used):
+    `forward` crops them off before the first convolution. The Q-values and every gradient
+    are bit for bit those of the whole image (tests/test_network.py), and an update costs
+    0.94 instead of 1.31 GFLOP (`used_shape`; `crop = False` computes on the whole image).
     `forward(obs, bf16=True)` runs the convolutions (≈ all the FLOPs) under bf16 autocast and
     the small fully connected head in fp32.
     """
@@ -31,6 +36,8 @@ class QNetwork(nn.Module):
         )
         with torch.no_grad():
             flat = self.features(torch.zeros(1, *in_shape)).shape[1]  # what the convolutions leave
+        self.used_shape = used_shape(in_shape[1:], k, pool, n_convs=2)
+        self.crop = True
         self.head = nn.Sequential(
             nn.Linear(flat, int(cfg.hidden)), nn.ReLU(), nn.Linear(int(cfg.hidden), n_actions)
         )
@@ -39,9 +46,30 @@ class QNetwork(nn.Module):
         self.to(memory_format=torch.channels_last)
 
     def forward(self, obs: torch.Tensor, bf16: bool = False) -> torch.Tensor:
+        if self.crop:
+            obs = obs[..., : self.used_shape[0], : self.used_shape[1]]  # (N, FRAMES, h, w)
         x = obs.float() if obs.dtype != torch.uint8 else obs.float().div_(255.0)
         if self.channels_last:
             x = x.contiguous(memory_format=torch.channels_last)
         with torch.autocast(x.device.type, dtype=torch.bfloat16, enabled=bf16):
             features = self.features(x)  # (N, 192), bf16 under autocast
         return self.head(features.float())
+
+
+def used_shape(shape: tuple[int, int], kernel: int, pool: int, n_convs: int) -> tuple[int, int]:
+    """The top-left part of an (H, W) image that the output of `n_convs` stages of (conv
+    `kernel`, stride 1, no padding → max-pool `pool`, floor) depends on.
+
+    Forward, each stage leaves ⌊(n − kernel + 1) / pool⌋; backward from what the last stage
+    leaves, a pool reads `pool` × its output and a convolution `kernel − 1` more.
+    """
+    used = []
+    for n in shape:
+        sizes = [n]
+        for _ in range(n_convs):
+            sizes.append((sizes[-1] - kernel + 1) // pool)
+        need = sizes[-1]
+        for _ in range(n_convs):
+            need = need * pool + kernel - 1
+        used.append(need)
+    return used[0], used[1]
