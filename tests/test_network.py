@@ -75,14 +75,14 @@ def test_the_crop_gives_the_whole_images_q_values_and_gradients_bit_for_bit(
     assert net.used_shape == (25, 45)
     results = []
     for crop in (False, True):
-        for batch in (1, 32):
+        for batch, bf16 in ((1, False), (32, False), (32, True)):  # acting, fp32/bf16 update
             net.crop = crop
             net.zero_grad()
             gen = torch.Generator().manual_seed(batch)
             obs = torch.randint(0, 256, (batch, 2, 27, 48), generator=gen, dtype=torch.uint8)
-            q = net(obs)
+            q = net(obs, bf16=bf16)
             (q**2).sum().backward()
             results.append([q.detach().clone(), *(p.grad.clone() for p in net.parameters())])
-    whole, cropped = results[:2], results[2:]
+    whole, cropped = results[:3], results[3:]
     for a, b in zip(whole, cropped, strict=True):
         assert all(torch.equal(x, y) for x, y in zip(a, b, strict=True))
