@@ -277,3 +277,44 @@ def test_the_variants_are_reported_beside_the_papers_conditions(tmp_path: Path) 
     missing = [line for line in summary.splitlines() if "missing seeds" in line]
     # the paper's two conditions lack seeds 2–9; the 5-seed variants are not the paper's
     assert [line.split("`")[1] for line in missing] == ["curriculum=none", "curriculum=slow_first"]
+
+
+def test_the_variants_final_scores_are_paired_with_the_same_seeds(tmp_path: Path) -> None:
+    from mrbench.report import variants
+    from mrbench.report.summary import finals_by_seed
+
+    runs = tmp_path / "runs"
+    # a final score is the mean of the last 3 three-robot evaluations
+    tests = {
+        ("none", 0): [50, 100, 150, 200],  # 150
+        ("none", 1): [50, 100, 150, 200],  # 150
+        ("slow_first", 0): [0, 120, 120, 120],  # 120
+        ("slow_first", 1): [0, 120, 120, 120],  # 120
+        ("slow_first_eps", 0): [0, 200, 200, 200],  # 200
+        ("slow_first_eps", 2): [0, 60, 60, 60],  # 60: a seed the others lack
+    }
+    for (condition, seed), steps in tests.items():
+        make_trial(
+            runs, f"curriculum={condition}", seed, [4] * 4, [2] * 4, steps, experiment="curriculum"
+        )
+    exp = load([runs])["curriculum"]
+    table = variants.side_by_side(exp, finals_by_seed(exp))
+    assert table.to_dict("records")[0] == {
+        "variant": "slow_first_eps",
+        "seed": 0,
+        "final": 200.0,
+        "none": 150.0,
+        "slow_first": 120.0,
+    }
+    assert table["seed"].tolist() == [0, 2] and np.isnan(table["none"].iloc[1])
+    lines = variants.comparisons(table)
+    # only seed 0 is shared: +80 against slow_first, +50 against none, one seed: no interval
+    assert lines == [
+        "- `slow_first_eps` − `none`, same seeds: 50.0 (n = 1, no interval) steps; higher on "
+        "1 of 1 seeds",
+        "- `slow_first_eps` − `slow_first`, same seeds: 80.0 (n = 1, no interval) steps; "
+        "higher on 1 of 1 seeds",
+    ]
+    report(exp, tmp_path / "out")
+    summary = (tmp_path / "out" / "summary.md").read_text()
+    assert "| slow_first_eps | 2 | 60.0 | – | – |" in summary

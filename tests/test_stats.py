@@ -42,3 +42,12 @@ def test_the_detectable_difference_and_the_seeds_needed_by_hand() -> None:
     assert seeds_needed(x, y, 1.0, 0.05, 0.8) == math.ceil(z**2 * 4)  # 31.4 → 32
     assert seeds_needed(x, y, 0.0, 0.05, 0.8) == math.inf
     assert math.isnan(detectable_difference(x[:1], y, 0.05, 0.8))
+
+
+def test_the_paired_difference_is_the_mean_of_per_seed_differences() -> None:
+    from mrbench.report.stats import paired_difference
+
+    # per seed: 1, 2, 3
+    est = paired_difference(np.array([11.0, 22.0, 33.0]), np.array([10.0, 20.0, 30.0]))
+    assert (est.value, est.n) == (2.0, 3)
+    assert 1.0 <= est.low <= 2.0 <= est.high <= 3.0  # a bootstrap of 3 values stays within them

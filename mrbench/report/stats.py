@@ -118,3 +118,11 @@ def seeds_needed(
         return float("inf")
     spread = x.var(ddof=1) + y.var(ddof=1)
     return float(np.ceil(_z_sum(alpha, power) ** 2 * spread / difference**2))
+
+
+def paired_difference(x: np.ndarray, y: np.ndarray) -> Estimate:
+    """Mean of x − y over paired seeds with its 95 % bootstrap interval (the same seed of
+    two conditions shares its world and its robots' first networks)."""
+    diff = np.asarray(x, dtype=np.float64) - np.asarray(y, dtype=np.float64)
+    low, high = _bootstrap(diff, np.mean)
+    return Estimate(float(diff.mean()), float(low), float(high), len(diff))

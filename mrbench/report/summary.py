@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 from scipy.stats import spearmanr
 
-from mrbench.report import figures, stages
+from mrbench.report import figures, stages, variants
 from mrbench.report.aggregate import Condition, Experiment
 from mrbench.report.settings import settings
 from mrbench.report.stats import (
@@ -361,6 +361,22 @@ def _stage_section(exp: Experiment) -> list[str]:
         "",
         *stages.markdown(stages.by_axis(exp, edges)),
         *_hand_over_section(exp, slow),
+        *_variants_section(exp),
+    ]
+
+
+def _variants_section(exp: Experiment) -> list[str]:
+    """The variants' final scores beside the paper's conditions on the same seeds."""
+    table = variants.side_by_side(exp, finals_by_seed(exp))
+    if table.empty:
+        return []
+    return [
+        "",
+        "### The variants beside the paper's conditions: final scores on the same seeds",
+        "",
+        "Paired mean difference with its 95 % bootstrap interval over the shared seeds.",
+        "",
+        *variants.markdown(table),
     ]
 
 

@@ -1,0 +1,58 @@
+"""The curriculum variants (issue 11's readings of §2.3 and §4.2) beside the paper's two
+conditions, on the seeds they share: a seed fixes the world and every robot's first
+network in each condition, so the comparison is per seed (paired)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from mrbench.report import stages
+from mrbench.report.aggregate import Experiment
+from mrbench.report.settings import settings
+from mrbench.report.stats import paired_difference
+
+
+def side_by_side(exp: Experiment, finals: dict[str, dict[int, float]]) -> pd.DataFrame:
+    """One row per variant and seed it ran: its final score beside those of the paper's
+    conditions on that seed (`finals`: condition → seed → final score)."""
+    paper = {c.curriculum: c.name for c in exp.conditions.values()}
+    rows = []
+    for cond in exp.conditions.values():
+        if cond.curriculum in settings().paper_conditions:
+            continue
+        for seed in cond.seeds:
+            row = {"variant": cond.curriculum, "seed": seed, "final": finals[cond.name][seed]}
+            for curriculum in settings().paper_conditions:
+                name = paper.get(curriculum)
+                row[curriculum] = finals[name].get(seed, np.nan) if name else np.nan
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def comparisons(table: pd.DataFrame) -> list[str]:
+    """Per variant and paper condition: the paired mean difference of final scores with
+    its interval, and on how many of the shared seeds the variant scores higher."""
+    lines = []
+    for variant, rows in table.groupby("variant", sort=False):
+        for curriculum in settings().paper_conditions:
+            both = rows.dropna(subset=[curriculum])
+            if both.empty:
+                continue
+            diff = paired_difference(both["final"].to_numpy(), both[curriculum].to_numpy())
+            wins = int((both["final"] > both[curriculum]).sum())
+            lines.append(
+                f"- `{variant}` − `{curriculum}`, same seeds: {diff} steps; higher on "
+                f"{wins} of {len(both)} seeds"
+            )
+    return lines
+
+
+def markdown(table: pd.DataFrame) -> list[str]:
+    """The side-by-side table (scores to 0.1 step) and its comparisons."""
+    if table.empty:
+        return []
+    shown = table.copy()
+    for column in ["final", *settings().paper_conditions]:
+        shown[column] = shown[column].map(lambda v: "–" if np.isnan(v) else f"{v:.1f}")
+    return [*stages.markdown(shown), "", *comparisons(table)]
