@@ -48,7 +48,7 @@ def test_bench_writes_every_key(tmp_path: Path) -> None:
     assert proc.returncode == 0, proc.stderr[-2000:]
     results = json.loads(out.read_text())
     assert set(results) >= KEYS
-    assert set(results["update"]) == {"fp32", "bf16", "fp32_together_3"}
+    assert set(results["update"]) == {"fp32", "fp32_whole_image", "bf16", "fp32_together_3"}
     assert set(results["camera"]) == {"pybullet", "raycast"}
     # batch 32: fwd + bwd + target; on 25 × 45 of the 27 × 48 image (test_bench_flops_by_hand)
     assert results["update_gflop_whole_image"] == pytest.approx(1.312, abs=0.01)
@@ -148,7 +148,7 @@ def test_the_updates_convolutions_are_timed_at_their_shapes() -> None:
     from mrbench.bench.measure import convolutions, update_flops
 
     cfg = compose(["agent.precision=fp32", "agent.replay_capacity=1000"])
-    conv = convolutions(cfg)
+    run, gflop = convolutions(cfg)
     # batch 32; conv 1: 2 → 32 filters 8×8, 2·2·64 FLOPs per output, forward and weight
     # gradient online, forward in the target; conv 2: 32 → 32, forward, weight and input
     # gradient online, forward in the target. On the 25 × 45 the Q-values depend on, conv 1
@@ -156,10 +156,10 @@ def test_the_updates_convolutions_are_timed_at_their_shapes() -> None:
     per_output = (2 * 2 * 64 * 32 * 32, 2 * 32 * 64 * 32 * 32)
     used = per_output[0] * 18 * 38 * 3 + per_output[1] * 2 * 12 * 4
     whole = per_output[0] * 20 * 41 * 3 + per_output[1] * 3 * 13 * 4
-    assert conv["gflop"] == pytest.approx(used / 1e9)
+    assert gflop == pytest.approx(used / 1e9)
     assert used / 1e9 < update_flops(cfg) / 1e9 < used / 1e9 + 0.02  # + head and loss
     assert whole / 1e9 < update_flops(cfg, crop=False) / 1e9 < whole / 1e9 + 0.02
-    assert conv["ms"] > 0
+    run()  # runs at those shapes (a shape mismatch raises)
 
 
 def test_the_convolutions_only_bound_replaces_each_updates_cost_by_hand() -> None:
@@ -170,3 +170,15 @@ def test_the_convolutions_only_bound_replaces_each_updates_cost_by_hand() -> Non
     # 30,000 steps × (0.1 s + 3 × 0.02 s) + 60 evaluations × 10 × 200 × 2 ms
     assert trial_seconds(none, rates, 0.002, 200, update_s=0.02) == pytest.approx(4_800 + 240)
     assert trial_seconds(none, rates, 0.002, 200) == pytest.approx(6_000 + 240)
+
+
+def test_side_by_side_timing_runs_each_function_in_alternating_rounds() -> None:
+    from mrbench.bench.measure import _time_side_by_side
+
+    calls: list[str] = []
+    times = _time_side_by_side(
+        {"a": lambda: calls.append("a"), "b": lambda: calls.append("b")}, repeat=2, warmup=1
+    )
+    assert set(times) == {"a", "b"} and all(t >= 0 for t in times.values())
+    # one warm-up call each, then five rounds of two calls, a's round before b's
+    assert calls == ["a", "b"] + ["a", "a", "b", "b"] * 5

@@ -34,23 +34,41 @@ from mrbench.trial.evaluate import Evaluator
 from mrbench.trial.loop import together
 
 
+def _round(fn: Callable[[], Any], repeat: int, sync: Callable[[], Any] | None) -> float:
+    """Seconds per call over `repeat` calls (`sync`: wait for a GPU's queue first and last)."""
+    if sync:
+        sync()
+    start = time.perf_counter()
+    for _ in range(repeat):
+        fn()
+    if sync:
+        sync()
+    return (time.perf_counter() - start) / repeat
+
+
 def _time(
     fn: Callable[[], Any], repeat: int, warmup: int = 3, sync: Callable[[], Any] | None = None
 ) -> float:
-    """Seconds per call, the best of five rounds of `repeat` calls (`sync`: wait for a
-    GPU's queue before reading the clock)."""
-    for _ in range(warmup):
-        fn()
-    best = float("inf")
-    for _ in range(5):  # the machine's timings vary by 10-30 % from moment to moment
-        if sync:
-            sync()
-        start = time.perf_counter()
-        for _ in range(repeat):
+    """Seconds per call, the best of five rounds of `repeat` calls."""
+    return _time_side_by_side({"fn": fn}, repeat, warmup, sync)["fn"]
+
+
+def _time_side_by_side(
+    fns: dict[str, Callable[[], Any]],
+    repeat: int,
+    warmup: int = 3,
+    sync: Callable[[], Any] | None = None,
+) -> dict[str, float]:
+    """Seconds per call of each, the best of five rounds taken in turn: the machine's
+    timings vary by 10-30 % from moment to moment (a VM's neighbours), and alternating
+    rounds lets that drift slow every function alike."""
+    for fn in fns.values():
+        for _ in range(warmup):
             fn()
-        if sync:
-            sync()
-        best = min(best, (time.perf_counter() - start) / repeat)
+    best = dict.fromkeys(fns, float("inf"))
+    for _ in range(5):
+        for name, fn in fns.items():
+            best[name] = min(best[name], _round(fn, repeat, sync))
     return best
 
 
@@ -93,11 +111,12 @@ def update_flops(cfg: Any, crop: bool = True) -> float:
     return counter.get_total_flops()
 
 
-def convolutions(cfg: Any, sync: Callable[[], Any] | None = None) -> dict[str, float]:
-    """One update's convolutions alone, at the shapes and in the precision it runs them:
-    the online network's forward and backward (no input gradient for the first layer: the
-    observation needs none) and the target network's forward. Whatever the update spends
-    beyond these ms is pooling, ReLU, the head, the loss and the optimizer."""
+def convolutions(cfg: Any) -> tuple[Callable[[], None], float]:
+    """One update's convolutions alone, at the shapes and in the precision it runs them,
+    and their GFLOP: the online network's forward and backward (no input gradient for the
+    first layer: the observation needs none) and the target network's forward. Whatever
+    the update spends beyond their time is pooling, ReLU, the head, the loss and the
+    optimizer."""
     agent = _agent(cfg)
     device, batch = agent.device, int(cfg.agent.batch_size)
     layers = [m for m in agent.q.features if isinstance(m, torch.nn.Conv2d)]
@@ -132,7 +151,7 @@ def convolutions(cfg: Any, sync: Callable[[], Any] | None = None) -> dict[str, f
 
     with FlopCounterMode(display=False) as counter:
         run()
-    return {"ms": 1e3 * _time(run, 20, sync=sync), "gflop": counter.get_total_flops() / 1e9}
+    return run, counter.get_total_flops() / 1e9
 
 
 def bench(
@@ -169,27 +188,39 @@ def bench(
     flops = update_flops(cfg)
     results["update_gflop"] = flops / 1e9  # what an update computes (the used image part)
     results["update_gflop_whole_image"] = update_flops(cfg, crop=False) / 1e9  # the floor's
-    updates = {}
-    for precision in ("fp32", "bf16"):
-        agent = _agent(conf(small, f"agent.precision={precision}"))
-        updates[precision] = {"ms": 1e3 * _time(agent.update, 20, sync=sync)}
+    jobs = paper_jobs(list(overrides))
+    # in the precision the paper experiment runs in (its config pins one)
+    precision = choose_precision(str(jobs[0].agent.precision), device, cpu_info())[0]
+    # fp32 on the part of the image the Q-values depend on (what a trial runs) and on the
+    # whole image (the network as the paper draws it), bf16, and the paper precision's
+    # convolutions alone, in alternating rounds
+    cropped, whole = (_agent(conf(small, "agent.precision=fp32")) for _ in range(2))
+    whole.q.crop = whole.target.crop = False
+    run_convolutions, conv_gflop = convolutions(conf(small, f"agent.precision={precision}"))
+    side = {
+        "fp32": cropped.update,
+        "fp32_whole_image": whole.update,
+        "bf16": _agent(conf(small, "agent.precision=bf16")).update,
+        "convolutions": run_convolutions,
+    }
+    times = _time_side_by_side(side, 20, sync=sync)
+    updates = {name: {"ms": 1e3 * times[name]} for name in side if name != "convolutions"}
     n = len(cfg.robots.agents)
     group = LearnerGroup([_agent(cfg, k) for k in range(n)])
     updates[f"fp32_together_{n}"] = {"ms": 1e3 * _time(group.update, 5, sync=sync) / n}
     for name, row in updates.items():
         seconds = row["ms"] / 1e3
-        row["gflops"] = flops / seconds / 1e9
+        gflop = results["update_gflop_whole_image"] if "whole" in name else flops / 1e9
+        row["gflops"] = gflop / seconds
         row["of_peak"] = row["gflops"] / (peak16 if name == "bf16" else peak32)
         row["speedup_vs_fp32"] = updates["fp32"]["ms"] / row["ms"]
     results["update"] = updates
-    jobs = paper_jobs(list(overrides))
-    # in the precision the paper experiment runs in (its config pins one)
-    precision = choose_precision(str(jobs[0].agent.precision), device, cpu_info())[0]
-    conv = convolutions(conf(small, f"agent.precision={precision}"), sync)
-    conv |= {
+    conv = {
+        "ms": 1e3 * times["convolutions"],
+        "gflop": conv_gflop,
         "precision": precision,
-        "of_update": conv["ms"] / updates[precision]["ms"],
-        "of_peak": conv["gflop"] / conv["ms"] * 1e3 / (peak16 if precision == "bf16" else peak32),
+        "of_update": times["convolutions"] / times[precision],
+        "of_peak": conv_gflop / times["convolutions"] / (peak16 if precision == "bf16" else peak32),
     }
     results["update_convolutions"] = conv
 
