@@ -1,0 +1,4 @@
+- seed=9
+- curriculum=slow_first
+- +experiment=curriculum
+- run.dir=/work/paper_runs
