@@ -318,3 +318,36 @@ def test_the_variants_final_scores_are_paired_with_the_same_seeds(tmp_path: Path
     report(exp, tmp_path / "out")
     summary = (tmp_path / "out" / "summary.md").read_text()
     assert "| slow_first_eps | 2 | 60.0 | – | – |" in summary
+
+
+def test_the_trials_are_grouped_by_the_way_round_their_robots_drove_late(store: Path) -> None:
+    from mrbench.report import stages
+    from mrbench.report.summary import finals_by_seed
+
+    ways = {("none", 0): "+++", ("none", 1): "−−−", ("slow_first", 0): "+++"}
+    ways[("slow_first", 1)] = "+−+"
+    for (condition, seed), way in ways.items():
+        path = store / "exp" / f"curriculum={condition}" / f"seed={seed}" / "train.csv"
+        train = pd.read_csv(path)
+        for robot, sign in zip(("slow", "fast_1", "fast_2"), way, strict=True):
+            # early windows the other way: only the late ones (the last 1/3, here 1 of 4) count
+            late = 0.02 if sign == "+" else -0.02
+            train[f"progress_{robot}"] = [-late, -late, -late, late]
+        train.to_csv(path, index=False)
+    exp = load([store])["exp"]
+    rows = stages.direction(exp, finals_by_seed(exp)).to_dict("records")
+    # finals: none 150 (seed 0), 170 (seed 1); slow_first 450, 456.7
+    assert [(r["condition"], r["way round"], r["seeds"], r["final"]) for r in rows] == [
+        ("curriculum=none", "+++", "0", "150.0"),
+        ("curriculum=none", "−−−", "1", "170.0"),
+        ("curriculum=slow_first", "+++", "0", "450.0"),
+        ("curriculum=slow_first", "+−+", "1", "456.7"),
+    ]
+
+
+def test_runs_without_progress_columns_have_no_direction_table(store: Path) -> None:
+    from mrbench.report import stages
+    from mrbench.report.summary import finals_by_seed
+
+    exp = load([store])["exp"]
+    assert stages.direction(exp, finals_by_seed(exp)).empty

@@ -19,6 +19,7 @@ import numpy as np
 import pandas as pd
 
 from mrbench.report.aggregate import Condition, Experiment
+from mrbench.report.settings import settings
 from mrbench.report.stats import mean_band
 
 
@@ -252,3 +253,38 @@ def markdown(table: pd.DataFrame) -> list[str]:
     lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
     lines += ["| " + " | ".join(str(v) for v in row) + " |" for row in table.to_numpy()]
     return lines
+
+
+def direction(exp: Experiment, finals: dict[str, dict[int, float]]) -> pd.DataFrame:
+    """Per condition: its trials grouped by the way their robots drove round the ring at the
+    end of training, with their seeds and final scores (`finals`: condition → seed →
+    score). A robot's way is the sign of its mean progress along the centre line over the
+    late training windows (the last 1/`late_part`): `+` along the arena's s coordinate, `−`
+    against it, one sign per robot, slowest first (`by_speed`). Empty for runs without
+    progress."""
+    rows = []
+    for cond in exp.conditions.values():
+        groups: dict[str, list[int]] = {}
+        for t in cond.trials:
+            agents = by_speed(t.config["robots"]["agents"])
+            late = t.train.iloc[-settings().late(len(t.train)) :]
+            means = [_column(late, f"progress_{a}").mean() for a in agents]
+            if any(np.isnan(m) for m in means):
+                return pd.DataFrame()
+            groups.setdefault("".join("+" if m > 0 else "−" for m in means), []).append(t.seed)
+        for way, seeds in sorted(groups.items()):
+            rows.append(
+                {
+                    "condition": cond.name,
+                    "way round": way,
+                    "n": len(seeds),
+                    "seeds": ", ".join(map(str, seeds)),
+                    "final": _band([finals[cond.name][s] for s in seeds]),
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+def by_speed(agents: dict[str, float]) -> list[str]:
+    """The robots' names, slowest first (ties by name): an order no YAML dump reshuffles."""
+    return sorted(agents, key=lambda a: (agents[a], a))

@@ -361,8 +361,45 @@ def _stage_section(exp: Experiment) -> list[str]:
         "",
         *stages.markdown(stages.by_axis(exp, edges)),
         *_hand_over_section(exp, slow),
+        *_direction_section(exp),
         *_variants_section(exp),
     ]
+
+
+def _direction_section(exp: Experiment) -> list[str]:
+    """The trials grouped by the way round the ring their robots ended up driving."""
+    finals = finals_by_seed(exp)
+    table = stages.direction(exp, finals)
+    if table.empty:
+        return []
+    agents = ", ".join(stages.by_speed(exp.trials[0].config["robots"]["agents"]))
+    lines = [
+        "",
+        "### The way round the ring the robots drove at the end of training, and the final score",
+        "",
+        f"One sign per robot ({agents}): its mean progress along the centre line over the last "
+        f"1/{settings().late_part} of the training windows, `+` along the arena's s "
+        "coordinate, `−` against it. Final: mean [95 % bootstrap] over the group's seeds.",
+        "",
+        *stages.markdown(table),
+    ]
+    for name, rows in table.groupby("condition", sort=False):
+        ways = rows["way round"]
+        along, against = rows[ways.str.fullmatch(r"\++")], rows[ways.str.fullmatch("−+")]
+        if along.empty or against.empty or min(along["n"].iloc[0], against["n"].iloc[0]) < 2:
+            continue
+        x, y = (
+            np.array([finals[name][int(s)] for s in group["seeds"].iloc[0].split(", ")])
+            for group in (along, against)
+        )
+        comp = prob_improvement(x, y)
+        lines += [
+            "",
+            f"{name}: P(all `+` scores higher than all `−`) = {comp.probability:.2f} "
+            f"(Mann–Whitney p = {comp.p_value:.3f}, n = {comp.n_x} vs {comp.n_y}; "
+            "grouped after the fact, so a lead, not a test)",
+        ]
+    return lines
 
 
 def _variants_section(exp: Experiment) -> list[str]:
