@@ -351,3 +351,30 @@ def test_runs_without_progress_columns_have_no_direction_table(store: Path) -> N
 
     exp = load([store])["exp"]
     assert stages.direction(exp, finals_by_seed(exp)).empty
+
+
+def test_the_way_round_of_the_test_runs_is_read_from_the_trajectories(store: Path) -> None:
+    from omegaconf import OmegaConf
+
+    from mrbench.report import stages
+    from mrbench.sim.arena import Arena
+
+    exp = load([store])["exp"]
+    trial = exp.trials[0]
+    assert stages.test_run_way(trial, ["slow", "fast_1", "fast_2"]) == "–"  # nothing traced
+    arena = Arena.from_config(OmegaConf.create(trial.config["arena"]))
+    # slow and fast_2 drive along s from just before the ring's origin (so their s wraps
+    # round it), fast_1 against it; 2 runs of 30 steps
+    ways = {"slow": 0.01, "fast_1": -0.02, "fast_2": 0.02}
+    poses = np.zeros((2, 31, 3, 3))
+    for k, step in enumerate(ways.values()):
+        for i in range(31):
+            poses[:, i, k] = arena.centre_pose((arena.length - 0.1 + step * i) % arena.length)
+    (trial.path / "trajectories").mkdir()
+    np.savez(
+        trial.path / "trajectories" / "eval-0003.npz",
+        agents=np.array(list(ways)),
+        steps=np.array([30, 30]),
+        poses=poses,
+    )
+    assert stages.test_run_way(trial, ["slow", "fast_1", "fast_2"]) == "+−+"

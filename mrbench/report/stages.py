@@ -17,10 +17,12 @@ import itertools
 
 import numpy as np
 import pandas as pd
+from omegaconf import OmegaConf
 
-from mrbench.report.aggregate import Condition, Experiment
+from mrbench.report.aggregate import Condition, Experiment, TrialData
 from mrbench.report.settings import settings
 from mrbench.report.stats import mean_band
+from mrbench.sim.arena import Arena
 
 
 def _band(values: list[float]) -> str:
@@ -262,7 +264,7 @@ def direction(exp: Experiment, finals: dict[str, dict[int, float]]) -> pd.DataFr
     late training windows (the last 1/`late_part`): `+` along the arena's s coordinate, `−`
     against it, one sign per robot, slowest first (`by_speed`). Empty for runs without
     progress."""
-    rows = []
+    rows, tested = [], {}
     for cond in exp.conditions.values():
         groups: dict[str, list[int]] = {}
         for t in cond.trials:
@@ -271,8 +273,11 @@ def direction(exp: Experiment, finals: dict[str, dict[int, float]]) -> pd.DataFr
             means = [_column(late, f"progress_{a}").mean() for a in agents]
             if any(np.isnan(m) for m in means):
                 return pd.DataFrame()
-            groups.setdefault("".join("+" if m > 0 else "−" for m in means), []).append(t.seed)
+            way = _signs(means)
+            groups.setdefault(way, []).append(t.seed)
+            tested[(cond.name, t.seed)] = test_run_way(t, agents)
         for way, seeds in sorted(groups.items()):
+            ways = [tested[(cond.name, s)] for s in seeds]
             rows.append(
                 {
                     "condition": cond.name,
@@ -280,9 +285,39 @@ def direction(exp: Experiment, finals: dict[str, dict[int, float]]) -> pd.DataFr
                     "n": len(seeds),
                     "seeds": ", ".join(map(str, seeds)),
                     "final": _band([finals[cond.name][s] for s in seeds]),
+                    "last traced test runs": ", ".join(
+                        f"{w} ×{ways.count(w)}" for w in sorted(set(ways))
+                    ),
                 }
             )
     return pd.DataFrame(rows)
+
+
+def _signs(values: list[float]) -> str:
+    return "".join("+" if v > 0 else "−" for v in values)
+
+
+def test_run_way(trial: TrialData, agents: list[str]) -> str:
+    """The way round the robots drove in the trial's last traced evaluation with all of
+    them: the sign of each robot's mean progress along the centre line over its test runs
+    (`trajectories/eval-*.npz`; "–" where none was traced)."""
+    arena = Arena.from_config(OmegaConf.create(trial.config["arena"]))
+    for path in sorted((trial.path / "trajectories").glob("eval-*.npz"), reverse=True):
+        with np.load(path) as trace:
+            names = [str(a) for a in trace["agents"]]
+            if sorted(names) != sorted(agents):
+                continue  # the slow robot alone
+            progress = []
+            for agent in agents:
+                k, total = names.index(agent), 0.0
+                for run, steps in enumerate(trace["steps"]):
+                    s = arena.arc_length(trace["poses"][run, : int(steps) + 1, k, :2])
+                    half = arena.length / 2
+                    ds = (np.diff(s) + half) % arena.length - half  # (T,) m, across the origin
+                    total += float(ds.sum())
+                progress.append(total)
+            return _signs(progress)
+    return "–"
 
 
 def by_speed(agents: dict[str, float]) -> list[str]:

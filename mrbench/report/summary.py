@@ -379,7 +379,9 @@ def _direction_section(exp: Experiment) -> list[str]:
         "",
         f"One sign per robot ({agents}): its mean progress along the centre line over the last "
         f"1/{settings().late_part} of the training windows, `+` along the arena's s "
-        "coordinate, `−` against it. Final: mean [95 % bootstrap] over the group's seeds.",
+        "coordinate, `−` against it. Final: mean [95 % bootstrap] over the group's seeds. "
+        "Last traced test runs: the same signs over the test runs of each trial's last traced "
+        "evaluation (every test run starts the robots heading along s), trials counted.",
         "",
         *stages.markdown(table),
     ]
