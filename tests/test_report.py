@@ -361,7 +361,7 @@ def test_the_way_round_of_the_test_runs_is_read_from_the_trajectories(store: Pat
 
     exp = load([store])["exp"]
     trial = exp.trials[0]
-    assert stages.test_run_way(trial, ["slow", "fast_1", "fast_2"]) == "–"  # nothing traced
+    assert stages.test_run_way(trial) == "–"  # nothing traced
     arena = Arena.from_config(OmegaConf.create(trial.config["arena"]))
     # slow and fast_2 drive along s from just before the ring's origin (so their s wraps
     # round it), fast_1 against it; 2 runs of 30 steps
@@ -377,4 +377,4 @@ def test_the_way_round_of_the_test_runs_is_read_from_the_trajectories(store: Pat
         steps=np.array([30, 30]),
         poses=poses,
     )
-    assert stages.test_run_way(trial, ["slow", "fast_1", "fast_2"]) == "+−+"
+    assert stages.test_run_way(trial) == "+−+"

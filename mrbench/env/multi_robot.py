@@ -158,8 +158,7 @@ class MultiRobotEnv(ParallelEnv):
     def _track_progress(self) -> None:
         """Unwrap s(x, y): a step moves far less than half a lap."""
         arc = self.arena.arc_length(self.world.poses[:, :2])
-        length = self.arena.length
-        self._travelled += (arc - self._arc + length / 2) % length - length / 2
+        self._travelled += self.arena.arc_step(self._arc, arc)
         self._arc = arc
 
     def _infos(self, collisions: list[str | None], sensors: np.ndarray) -> dict[str, dict]:

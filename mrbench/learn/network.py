@@ -36,7 +36,8 @@ class QNetwork(nn.Module):
         )
         with torch.no_grad():
             flat = self.features(torch.zeros(1, *in_shape)).shape[1]  # what the convolutions leave
-        self.used_shape = used_shape(in_shape[1:], k, pool, n_convs=2)
+        n_convs = sum(isinstance(m, nn.Conv2d) for m in self.features)
+        self.used_shape = used_shape(in_shape[1:], k, pool, n_convs)
         self.crop = True
         self.head = nn.Sequential(
             nn.Linear(flat, int(cfg.hidden)), nn.ReLU(), nn.Linear(int(cfg.hidden), n_actions)

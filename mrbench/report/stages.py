@@ -257,50 +257,59 @@ def markdown(table: pd.DataFrame) -> list[str]:
     return lines
 
 
-def direction(exp: Experiment, finals: dict[str, dict[int, float]]) -> pd.DataFrame:
-    """Per condition: its trials grouped by the way their robots drove round the ring at the
-    end of training, with their seeds and final scores (`finals`: condition → seed →
-    score). A robot's way is the sign of its mean progress along the centre line over the
-    late training windows (the last 1/`late_part`): `+` along the arena's s coordinate, `−`
+def direction_groups(exp: Experiment) -> dict[str, dict[str, list[int]]]:
+    """condition → the way its robots drove round the ring at the end of training → seeds.
+    A robot's way is the sign of its mean progress along the centre line over the late
+    training windows (the last 1/`late_part`): `+` along the arena's s coordinate, `−`
     against it, one sign per robot, slowest first (`by_speed`). Empty for runs without
     progress."""
-    rows, tested = [], {}
+    groups: dict[str, dict[str, list[int]]] = {}
     for cond in exp.conditions.values():
-        groups: dict[str, list[int]] = {}
         for t in cond.trials:
-            agents = by_speed(t.config["robots"]["agents"])
             late = t.train.iloc[-settings().late(len(t.train)) :]
-            means = [_column(late, f"progress_{a}").mean() for a in agents]
+            means = [_column(late, f"progress_{a}").mean() for a in _agents(t)]
             if any(np.isnan(m) for m in means):
-                return pd.DataFrame()
-            way = _signs(means)
-            groups.setdefault(way, []).append(t.seed)
-            tested[(cond.name, t.seed)] = test_run_way(t, agents)
+                return {}
+            groups.setdefault(cond.name, {}).setdefault(_signs(means), []).append(t.seed)
+    return groups
+
+
+def direction(exp: Experiment, finals: dict[str, dict[int, float]]) -> pd.DataFrame:
+    """Per condition and way round (`direction_groups`): the seeds, their final scores
+    (`finals`: condition → seed → score) and the way round of their last traced test runs."""
+    trials = {(t.condition, t.seed): t for t in exp.trials}
+    rows = []
+    for name, groups in direction_groups(exp).items():
         for way, seeds in sorted(groups.items()):
-            ways = [tested[(cond.name, s)] for s in seeds]
+            tested = [test_run_way(trials[(name, s)]) for s in seeds]
             rows.append(
                 {
-                    "condition": cond.name,
+                    "condition": name,
                     "way round": way,
                     "n": len(seeds),
                     "seeds": ", ".join(map(str, seeds)),
-                    "final": _band([finals[cond.name][s] for s in seeds]),
+                    "final": _band([finals[name][s] for s in seeds]),
                     "last traced test runs": ", ".join(
-                        f"{w} ×{ways.count(w)}" for w in sorted(set(ways))
+                        f"{w} ×{tested.count(w)}" for w in sorted(set(tested))
                     ),
                 }
             )
     return pd.DataFrame(rows)
 
 
+def _agents(trial: TrialData) -> list[str]:
+    return by_speed(trial.config["robots"]["agents"])
+
+
 def _signs(values: list[float]) -> str:
     return "".join("+" if v > 0 else "−" for v in values)
 
 
-def test_run_way(trial: TrialData, agents: list[str]) -> str:
+def test_run_way(trial: TrialData) -> str:
     """The way round the robots drove in the trial's last traced evaluation with all of
-    them: the sign of each robot's mean progress along the centre line over its test runs
-    (`trajectories/eval-*.npz`; "–" where none was traced)."""
+    them: the sign of each robot's progress along the centre line summed over its test runs
+    (`trajectories/eval-*.npz`; "–" where none was traced), slowest robot first."""
+    agents = _agents(trial)
     arena = Arena.from_config(OmegaConf.create(trial.config["arena"]))
     for path in sorted((trial.path / "trajectories").glob("eval-*.npz"), reverse=True):
         with np.load(path) as trace:
@@ -311,10 +320,8 @@ def test_run_way(trial: TrialData, agents: list[str]) -> str:
             for agent in agents:
                 k, total = names.index(agent), 0.0
                 for run, steps in enumerate(trace["steps"]):
-                    s = arena.arc_length(trace["poses"][run, : int(steps) + 1, k, :2])
-                    half = arena.length / 2
-                    ds = (np.diff(s) + half) % arena.length - half  # (T,) m, across the origin
-                    total += float(ds.sum())
+                    s = arena.arc_length(trace["poses"][run, : int(steps) + 1, k, :2])  # (T+1,)
+                    total += float(arena.arc_step(s[:-1], s[1:]).sum())
                 progress.append(total)
             return _signs(progress)
     return "–"

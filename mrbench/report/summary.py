@@ -330,7 +330,7 @@ def write(
 def _stage_section(exp: Experiment) -> list[str]:
     """The curriculum examined stage by stage (mrbench/report/stages.py)."""
     agents = exp.trials[0].config["robots"]["agents"]
-    slow = min(agents, key=lambda a: agents[a])
+    slow = stages.by_speed(agents)[0]
     last = max(int(t.evals["env_step"].max()) for t in exp.trials)
     every = int(exp.trials[0].config["train"]["eval_every"])
     edges = sorted({every * round(last * i / 4 / every) for i in range(5)} | {last})
@@ -385,15 +385,12 @@ def _direction_section(exp: Experiment) -> list[str]:
         "",
         *stages.markdown(table),
     ]
-    for name, rows in table.groupby("condition", sort=False):
-        ways = rows["way round"]
-        along, against = rows[ways.str.fullmatch(r"\++")], rows[ways.str.fullmatch("−+")]
-        if along.empty or against.empty or min(along["n"].iloc[0], against["n"].iloc[0]) < 2:
+    for name, groups in stages.direction_groups(exp).items():
+        along = next((seeds for way, seeds in groups.items() if set(way) == {"+"}), [])
+        against = next((seeds for way, seeds in groups.items() if set(way) == {"−"}), [])
+        if min(len(along), len(against)) < 2:
             continue
-        x, y = (
-            np.array([finals[name][int(s)] for s in group["seeds"].iloc[0].split(", ")])
-            for group in (along, against)
-        )
+        x, y = (np.array([finals[name][s] for s in seeds]) for seeds in (along, against))
         comp = prob_improvement(x, y)
         lines += [
             "",

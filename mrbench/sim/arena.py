@@ -158,6 +158,12 @@ class Arena:
         """Length of the centre line (m)."""
         return float(self._cumulative[-1])
 
+    def arc_step(self, before: np.ndarray, after: np.ndarray) -> np.ndarray:
+        """after − before along the centre line (m), unwrapped across s = 0: a step moves
+        far less than half a lap."""
+        length = self.length
+        return (after - before + length / 2) % length - length / 2
+
     def arc_length(self, xy: np.ndarray) -> np.ndarray:
         """s(x, y) in [0, length): clockwise arc length of the nearest centre-line point.
 
