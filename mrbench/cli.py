@@ -117,6 +117,35 @@ def archive_trials(
         typer.echo(f"{name}: {what}")
 
 
+@app.command()
+def retest(
+    runs_dir: Annotated[Path, typer.Argument(help="a run store or experiment folder")],
+    overrides: Annotated[
+        list[str] | None,
+        typer.Argument(help="test.* overrides, e.g. test.heading=counterclockwise"),
+    ] = None,
+    evals: Annotated[int, typer.Option(help="evaluations (of train.eval_runs test runs)")] = 10,
+) -> None:
+    """Test each complete trial's final networks again under OVERRIDES, into retest/."""
+    from mrbench.trial.retest import retest as run_retest
+    from mrbench.trial.retest import retest_config, trial_folders, write_retest
+
+    overrides = overrides or []
+    try:
+        if evals < 1:
+            raise ConfigError(f"--evals={evals} is not allowed: >= 1")
+        folders = trial_folders(runs_dir)
+        for folder in folders:  # every refusal before any file is written
+            retest_config(folder, overrides)
+        for folder in folders:
+            table = run_retest(folder, overrides, evals)
+            path = write_retest(folder, overrides, table)
+            mean = table["steps"].mean()
+            typer.echo(f"{path}: {len(table)} test runs, mean {mean:.1f} steps")
+    except ConfigError as err:
+        raise fail(str(err)) from None
+
+
 def _interrupted(signum: int, frame: object) -> None:
     raise KeyboardInterrupt
 

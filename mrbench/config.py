@@ -19,7 +19,7 @@ from omegaconf import MISSING, DictConfig, OmegaConf, open_dict
 from omegaconf.errors import OmegaConfBaseException
 
 from mrbench.errors import ConfigError
-from mrbench.sim.arena import START_POINTS
+from mrbench.sim.arena import HEADINGS, START_POINTS
 from mrbench.trial.curriculum import HAND_OVER, stages
 
 CONF_DIR: Final[Path] = Path(__file__).resolve().parent / "conf"  # shipped in the wheel
@@ -172,6 +172,7 @@ class TestCfg:
     max_steps: int = MISSING
     jitter_xy: float = MISSING
     jitter_yaw_deg: float = MISSING
+    heading: str = HEADINGS[0]  # trials stored before the key started clockwise
 
 
 @dataclass
@@ -414,6 +415,7 @@ def _check_test(test: Any) -> None:
     _require(test.max_steps >= 1, "test.max_steps", test.max_steps, ">= 1")
     _require(test.jitter_xy >= 0, "test.jitter_xy", test.jitter_xy, ">= 0")
     _require(test.jitter_yaw_deg >= 0, "test.jitter_yaw_deg", test.jitter_yaw_deg, ">= 0")
+    _require(test.heading in HEADINGS, "test.heading", test.heading, f"one of {HEADINGS}")
 
 
 def _check_agent(agent: Any) -> None:

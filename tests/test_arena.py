@@ -68,6 +68,15 @@ def test_start_poses_are_thirds_heading_clockwise(ring: Arena, oval: Arena) -> N
     assert (x, yaw) == pytest.approx((1.1, -math.pi / 2))
 
 
+def test_counterclockwise_starts_are_the_same_points_turned_half_round(ring: Arena) -> None:
+    cw, ccw = ring.start_poses(), ring.start_poses("counterclockwise")
+    np.testing.assert_array_equal(ccw[:, :2], cw[:, :2])
+    # the right side of the ring: heading up (+y) instead of down; the top: −x instead of +x
+    assert ccw[1, 2] == pytest.approx(math.pi / 2) and abs(ccw[0, 2]) == pytest.approx(math.pi)
+    with pytest.raises(ValueError, match="one of"):
+        ring.start_poses("sideways")
+
+
 def test_walls_are_where_clearance_says(ring: Arena, oval: Arena) -> None:
     for arena in (ring, oval):
         boxes, cylinders = arena.wall_shapes()

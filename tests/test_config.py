@@ -51,6 +51,7 @@ def test_part_files_are_not_options() -> None:
         (["arena.outer_length=wide"], "arena.outer_length"),
         (["arena.colour=red"], "arena.colour"),
         (["seed=abc"], "seed"),
+        (["test.heading=up"], "test.heading='up' is not allowed: one of ('clockwise', "),
     ],
 )
 def test_bad_values_are_refused_with_the_key(overrides: list[str], named: str) -> None:

@@ -125,6 +125,23 @@ def test_test_starts_are_the_fig5_points_with_jitter() -> None:
     env.close()
 
 
+def test_test_heading_turns_the_test_starts_only() -> None:
+    """test.heading=counterclockwise: the same draws, each test start turned by 180°; a
+    training reset still starts as in Fig. 5."""
+    poses = {}
+    for heading in ("clockwise", "counterclockwise"):
+        for mode in ("test", "train"):
+            env = make_env([f"test.heading={heading}"], mode=mode)
+            _, infos = env.reset(seed=3)
+            poses[heading, mode] = np.array([infos[a]["pose"] for a in env.agents])
+            env.close()
+    cw, ccw = poses["clockwise", "test"], poses["counterclockwise", "test"]
+    np.testing.assert_array_equal(ccw[:, :2], cw[:, :2])
+    turn = np.angle(np.exp(1j * (ccw[:, 2] - cw[:, 2])))  # wrapped to (−π, π]
+    np.testing.assert_allclose(np.abs(turn), math.pi, atol=1e-6)
+    np.testing.assert_array_equal(poses["counterclockwise", "train"], poses["clockwise", "train"])
+
+
 def test_bad_mode_and_unknown_agent_are_refused() -> None:
     with pytest.raises(ConfigError, match="mode"):
         make_env(mode="eval")

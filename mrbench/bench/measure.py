@@ -320,6 +320,7 @@ CLI_COMMANDS: tuple[tuple[str, ...], ...] = (
     ("ls",),
     ("report", "--help"),
     ("view", "--help"),
+    ("retest", "--help"),
 )
 
 

@@ -25,6 +25,9 @@ test:
   max_steps: 500          # a test run ends at the first collision or after this many steps
   jitter_xy: 0.02         # m, uniform ±, applied to each start point
   jitter_yaw_deg: 3.0     # deg, uniform ±
+  heading: clockwise      # the way the test runs start round the ring (§4.1: "all robots move
+                          # in clockwise"); counterclockwise turns each start pose by 180°
+                          # (`mrbench retest`: how a trained trial drives the other way round)
 
 # Where and how trials are stored (runs/<experiment>/<condition>/seed=<k>/). Not part of
 # a trial's identity: changing these never makes a folder's config differ.

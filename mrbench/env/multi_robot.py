@@ -18,7 +18,7 @@ from pettingzoo import ParallelEnv
 from mrbench.config import ConfigError, compose
 from mrbench.env.reward import Rewards, is_far, reward
 from mrbench.env.spaces import action_space_of, observation_space_of
-from mrbench.sim.arena import Arena
+from mrbench.sim.arena import HEADINGS, Arena
 from mrbench.sim.world import World, images_of
 
 MODES: Final = ("train", "test")
@@ -72,7 +72,9 @@ class MultiRobotEnv(ParallelEnv):
 
     def start_poses(self) -> np.ndarray:
         """Which robot takes which Fig. 5 start point, and a jitter (SPEC §2). (N, 3)."""
-        starts = self.arena.start_poses()
+        # test.heading turns the test runs' starts; training always starts as in Fig. 5
+        heading = self.cfg.test.heading if self.mode == "test" else HEADINGS[0]
+        starts = self.arena.start_poses(heading)
         n = len(self.possible_agents)
         order = self.rng.permutation(len(starts))[:n]
         test = self.cfg.test

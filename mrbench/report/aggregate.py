@@ -31,6 +31,7 @@ class TrialData:
     config: dict[str, Any]
     train: pd.DataFrame
     evals: pd.DataFrame
+    retests: dict[str, pd.DataFrame] = field(default_factory=dict)  # retest/<name>.csv
 
     @property
     def name(self) -> str:
@@ -74,6 +75,7 @@ def _read_trial(meta_path: Path) -> TrialData | str:
         config = upgrade(yaml.safe_load((folder / "config.yaml").read_text()))
         train = pd.read_csv(folder / "train.csv")
         evals = pd.read_csv(folder / "eval.csv")
+        retests = {p.stem: pd.read_csv(p) for p in sorted((folder / "retest").glob("*.csv"))}
     except (OSError, ValueError, yaml.YAMLError, pd.errors.EmptyDataError) as err:
         return f"unreadable: {type(err).__name__}: {str(err).splitlines()[0]}"
     return TrialData(
@@ -85,6 +87,7 @@ def _read_trial(meta_path: Path) -> TrialData | str:
         config,
         train,
         evals,
+        retests,
     )
 
 

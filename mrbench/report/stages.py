@@ -25,7 +25,7 @@ from mrbench.report.stats import mean_band
 from mrbench.sim.arena import Arena
 
 
-def _band(values: list[float]) -> str:
+def band(values: list[float]) -> str:
     """`mean [low, high]` over seeds (the value alone for one seed)."""
     x = np.array([v for v in values if not np.isnan(v)], dtype=float)
     if x.size == 0:
@@ -83,20 +83,21 @@ def test_run_table(exp: Experiment) -> pd.DataFrame:
                 continue
             row = {"condition": cond.name, "stage": stage, "n": len(per_seed["steps"])}
             row["evaluations"] = f"{np.mean(per_seed.pop('evals')):.0f}"
-            row |= {k: _band(v) for k, v in per_seed.items()}
+            row |= {k: band(v) for k, v in per_seed.items()}
             rows.append(row)
     return pd.DataFrame(rows)
 
 
 def training(exp: Experiment) -> pd.DataFrame:
     """Per condition, stage and robot: collisions with walls and robots per training
-    window, and the robot's mean ε over the stage (frozen robots act greedily: ε 0)."""
+    window, the share of windows it drove against s (mean progress < 0: counterclockwise)
+    and its mean ε over the stage (frozen robots act greedily: ε 0)."""
     rows = []
     for cond in exp.conditions.values():
         agents = list(cond.trials[0].config["robots"]["agents"])
         for stage in _stages(cond):
             for a in agents:
-                wall, robot, eps = [], [], []
+                wall, robot, eps, against = [], [], [], []
                 for t in cond.trials:
                     tr = t.train[t.train["stage"] == stage]
                     tr = tr[_present(tr, a)]
@@ -105,6 +106,8 @@ def training(exp: Experiment) -> pd.DataFrame:
                     wall.append(_column(tr, f"wall_{a}").mean())
                     robot.append(_column(tr, f"robot_{a}").mean())
                     eps.append(_column(tr, f"epsilon_{a}").mean())
+                    progress = _column(tr, f"progress_{a}")
+                    against.append(np.nan if progress.isna().all() else 100 * (progress < 0).mean())
                 if wall:
                     rows.append(
                         {
@@ -113,8 +116,9 @@ def training(exp: Experiment) -> pd.DataFrame:
                             "robot": a,
                             "n": len(wall),
                             "windows": len(tr),
-                            "wall / window": _band(wall),
-                            "robot / window": _band(robot),
+                            "wall / window": band(wall),
+                            "robot / window": band(robot),
+                            "against s %": band(against),
                             "mean ε": f"{np.mean(eps):.3f}"
                             if _learning(cond, stage, a)
                             else "0 (frozen)",
@@ -151,9 +155,9 @@ def slow_skill(exp: Experiment, slow: str) -> pd.DataFrame:
                             "stage": stage,
                             "evaluation": f"{part} of stage",
                             "n": len(steps),
-                            "test-run steps": _band(steps),
-                            f"ended by {slow} %": _band(ended),
-                            f"{slow} mm / step": _band([1000 * s for s in speed]),
+                            "test-run steps": band(steps),
+                            f"ended by {slow} %": band(ended),
+                            f"{slow} mm / step": band([1000 * s for s in speed]),
                         }
                     )
     return pd.DataFrame(rows)
@@ -221,8 +225,8 @@ def own_learning(exp: Experiment, spans: list[int]) -> pd.DataFrame:
                             "robot": a,
                             "its learning steps": "all" if span is None else f"first {span:,}",
                             "n": len(wall),
-                            "wall / window": _band(wall),
-                            "robot / window": _band(robot),
+                            "wall / window": band(wall),
+                            "robot / window": band(robot),
                         }
                     )
     return pd.DataFrame(rows)
@@ -242,7 +246,7 @@ def by_axis(exp: Experiment, edges: list[int]) -> pd.DataFrame:
                     ev = t.evals[t.evals["present"].astype(str).str.split(",").map(set) == everyone]
                     ev = ev[(ev[axis] > lo) & (ev[axis] <= hi)]
                     per_seed.append(ev["steps"].mean() if len(ev) else np.nan)
-                row[f"({lo:,}, {hi:,}]"] = _band(per_seed)
+                row[f"({lo:,}, {hi:,}]"] = band(per_seed)
             rows.append(row)
     return pd.DataFrame(rows)
 
@@ -288,7 +292,7 @@ def direction(exp: Experiment, finals: dict[str, dict[int, float]]) -> pd.DataFr
                     "way round": way,
                     "n": len(seeds),
                     "seeds": ", ".join(map(str, seeds)),
-                    "final": _band([finals[name][s] for s in seeds]),
+                    "final": band([finals[name][s] for s in seeds]),
                     "last traced test runs": ", ".join(
                         f"{w} ×{tested.count(w)}" for w in sorted(set(tested))
                     ),

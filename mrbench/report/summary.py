@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 from scipy.stats import spearmanr
 
-from mrbench.report import figures, stages, variants
+from mrbench.report import figures, retests, stages, variants
 from mrbench.report.aggregate import Condition, Experiment
 from mrbench.report.settings import settings
 from mrbench.report.stats import (
@@ -34,7 +34,7 @@ ASSUMPTIONS: Final = [
             "arena.wall_height",
         ],
     ),
-    ("start points (Fig. 5)", ["arena.origin"]),
+    ("start points (Fig. 5)", ["arena.origin", "test.heading"]),
     ("test-run start jitter", ["test.jitter_xy", "test.jitter_yaw_deg"]),
     ("camera mount", ["camera.mount_height", "camera.mount_gap", "camera.pitch_deg"]),
     ("robots and speed factors", ["robots.agents"]),
@@ -345,7 +345,7 @@ def _stage_section(exp: Experiment) -> list[str]:
         "",
         *stages.markdown(stages.test_run_table(exp)),
         "",
-        "### Training per stage and robot: collisions per window, ε",
+        "### Training per stage and robot: collisions per window, the way round, ε",
         "",
         *stages.markdown(stages.training(exp)),
         "",
@@ -362,6 +362,7 @@ def _stage_section(exp: Experiment) -> list[str]:
         *stages.markdown(stages.by_axis(exp, edges)),
         *_hand_over_section(exp, slow),
         *_direction_section(exp),
+        *_retest_section(exp),
         *_variants_section(exp),
     ]
 
@@ -397,6 +398,49 @@ def _direction_section(exp: Experiment) -> list[str]:
             f"{name}: P(all `+` scores higher than all `−`) = {comp.probability:.2f} "
             f"(Mann–Whitney p = {comp.p_value:.3f}, n = {comp.n_x} vs {comp.n_y}; "
             "grouped after the fact, so a lead, not a test)",
+        ]
+    return lines
+
+
+def _retest_section(exp: Experiment) -> list[str]:
+    """The final networks tested again under changed test protocols (`mrbench retest`)."""
+    grouped = retests.table(exp)
+    if grouped.empty:
+        return []
+    lines = [
+        "",
+        "### The final networks tested again (`mrbench retest`)",
+        "",
+        "Each trial's final networks, every robot present, over the same evaluations in "
+        "every trial (the starts, jitters and noise of its first evaluations): as run (the "
+        "test runs of training, starting the robots heading clockwise, along s) and under the "
+        "retest's overrides. Way round: as in the table above. Steps: mean test-run steps, "
+        "mean [95 % bootstrap] over the trials; difference: retest − as run, paired by trial.",
+        "",
+        *stages.markdown(grouped),
+    ]
+    for name in retests.changed(exp):
+        lines += [
+            "",
+            f"Per trial, `as run → {name}`:",
+            "",
+            *stages.markdown(retests.by_seed(exp, name)),
+        ]
+    scores = retests.matched(exp)
+    names = {c.curriculum: c.name for c in exp.conditions.values()}
+    with_c, without = (
+        np.array(list(scores.get(names.get(c, ""), {}).values())) for c in ("slow_first", "none")
+    )
+    if len(with_c) > 1 and len(without) > 1:
+        comp = prob_improvement(with_c, without)
+        lines += [
+            "",
+            "Tested heading the way round each trial's robots all drove at the end of training "
+            "(counterclockwise for `−−−`, as run otherwise): IQM with curriculum "
+            f"{iqm(with_c)} (n = {len(with_c)}), without {iqm(without)} (n = {len(without)}); "
+            f"P(curriculum higher) = {comp.probability:.2f} (Mann–Whitney p = "
+            f"{comp.p_value:.3f}). The heading is chosen after the fact from each trial's "
+            "training, so this is a reading of verdict (c), not a replacement for it.",
         ]
     return lines
 

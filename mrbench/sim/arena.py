@@ -16,6 +16,7 @@ import numpy as np
 
 ARC_SEGMENTS: Final[int] = 64  # per half circle: wall faces lie within 0.3 mm of the arc
 START_POINTS: Final[int] = 3  # Fig. 5
+HEADINGS: Final = ("clockwise", "counterclockwise")  # the way the start poses face
 
 
 @dataclass(frozen=True)
@@ -193,10 +194,16 @@ class Arena:
         x, y = v[i] + frac * d
         return float(x), float(y), math.atan2(d[1], d[0])
 
-    def start_poses(self) -> np.ndarray:
-        """Fig. 5 / SPEC §2: three poses at 0, 1/3 and 2/3 of the centre line. (3, 3)."""
+    def start_poses(self, heading: str = HEADINGS[0]) -> np.ndarray:
+        """Fig. 5 / SPEC §2: three poses at 0, 1/3 and 2/3 of the centre line, heading
+        clockwise, or turned by 180° for `heading="counterclockwise"`. (3, 3)."""
+        if heading not in HEADINGS:
+            raise ValueError(f"heading {heading!r}: one of {HEADINGS}")
         step = self.length / START_POINTS
-        return np.array([self.centre_pose(k * step) for k in range(START_POINTS)])
+        poses = np.array([self.centre_pose(k * step) for k in range(START_POINTS)])
+        if heading == "counterclockwise":
+            poses[:, 2] = np.arctan2(-np.sin(poses[:, 2]), -np.cos(poses[:, 2]))  # yaw + π
+        return poses
 
 
 def _arc_boxes(h: float, radius: float, half_radial: float, half_tangential: float) -> list[Box]:

@@ -1,6 +1,7 @@
-"""Keep finished trials in the repository: each complete trial's small files, copied into a
-folder laid out as runs/ (<experiment>/<condition>/seed=<k>/), so `mrbench report` reads
-it exactly as it reads a run store. Checkpoints and recordings stay behind (MBs each)."""
+"""Keep finished trials in the repository: each complete trial's small files (tables, traces,
+`mrbench retest` results), copied into a folder laid out as runs/
+(<experiment>/<condition>/seed=<k>/), so `mrbench report` reads it exactly as it reads a
+run store. Checkpoints and recordings stay behind (MBs each)."""
 
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ from mrbench.errors import ConfigError
 from mrbench.store.runs import TrialFolder, atomic_write
 
 FILES: Final = ("config.yaml", "overrides.yaml", "meta.json", "train.csv", "eval.csv")
-FOLDERS: Final = ("trajectories",)
+FOLDERS: Final = ("trajectories", "retest")  # retest/: `mrbench retest` tables
 
 
 def _same(src: Path, dst: Path) -> bool:

@@ -30,6 +30,7 @@ import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from mrbench.machine import choose_precision, cpu_info
+from mrbench.sim.arena import HEADINGS
 from mrbench.trial.curriculum import HAND_OVER, Stage
 
 CHECKPOINTS_KEPT: Final[int] = 2
@@ -88,7 +89,11 @@ def stored_config(cfg: DictConfig) -> dict[str, Any]:
 def upgrade(config: Any) -> Any:
     """A stored config as the schema reads it now: keys the schema gained after the trial
     ran get the value that keeps what it computed (curriculum.hand_over=last, each stage's
-    restart_epsilon=false), so its folder still resumes and pools with newer trials."""
+    restart_epsilon=false, test.heading=clockwise), so its folder still resumes and pools
+    with newer trials."""
+    test = config.get("test") if isinstance(config, dict) else None
+    if isinstance(test, dict):
+        test.setdefault("heading", HEADINGS[0])
     curriculum = config.get("curriculum") if isinstance(config, dict) else None
     if isinstance(curriculum, dict):
         curriculum.setdefault("hand_over", HAND_OVER[0])

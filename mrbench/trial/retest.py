@@ -1,0 +1,109 @@
+"""Test a finished trial's final networks again under a changed test protocol.
+
+`mrbench retest RUNS_DIR test.heading=counterclockwise` reruns evaluations 0 … n − 1 (the
+starts, jitters and noise of the trial's own first evaluations: `evaluate.eval_seed`) with
+every robot present, greedy with the networks of `checkpoints/final.pt`, and writes one row
+per test run to `retest/<overrides>.csv` in the trial's folder, which `mrbench archive`
+keeps and the report compares. Only `test.*` keys may change: with any other, the networks
+would no longer be the trial's own under another test. Without overrides it tests the
+trial's protocol again (`retest/as-run.csv`), the baseline the others are compared with.
+"""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+from typing import Final
+
+import numpy as np
+import pandas as pd
+import yaml
+from omegaconf import DictConfig, OmegaConf
+
+from mrbench.config import TestCfg, validate
+from mrbench.errors import ConfigError
+from mrbench.store.runs import TrialFolder, atomic_write, upgrade
+
+RETEST_DIR: Final = "retest"
+AS_RUN: Final = "as-run"  # the name of a retest without overrides
+
+
+def retest_name(overrides: list[str]) -> str:
+    """The file stem of a retest: its overrides, sorted, or `as-run`."""
+    return ",".join(sorted(overrides)) or AS_RUN
+
+
+def retest_config(folder: Path, overrides: list[str]) -> DictConfig:
+    """The config a trial folder stored, with `test.*` overrides applied and validated."""
+    keys = set(TestCfg.__dataclass_fields__)
+    for item in overrides:
+        key, sep, _ = item.partition("=")
+        section, _, name = key.partition(".")
+        if not sep or section != "test" or name not in keys:
+            raise ConfigError(
+                f"retest: override {item!r} is not allowed: only test.KEY=VALUE with KEY "
+                f"one of {', '.join(sorted(keys))} (the test protocol of a trained trial)"
+            )
+    stored = upgrade(yaml.safe_load((folder / "config.yaml").read_text()))
+    cfg = OmegaConf.merge(OmegaConf.create(stored), OmegaConf.from_dotlist(overrides))
+    assert isinstance(cfg, DictConfig)
+    return validate(cfg)
+
+
+def trial_folders(runs_dir: Path) -> list[Path]:
+    """The complete trials under `runs_dir` that kept their final networks."""
+    if not runs_dir.is_dir():
+        raise ConfigError(f"RUNS_DIR {runs_dir}: no such folder")
+    folders = sorted(m.parent for m in runs_dir.rglob("meta.json") if m.parent.name[:5] == "seed=")
+    found = [
+        f
+        for f in folders
+        if TrialFolder(f).meta().get("status") == "complete"
+        and (f / "checkpoints" / "final.pt").is_file()
+    ]
+    if not found:
+        raise ConfigError(
+            f"RUNS_DIR {runs_dir}: no complete trial with checkpoints/final.pt "
+            "(an archive keeps no networks: retest the run store the trials ran in)"
+        )
+    return found
+
+
+def retest(folder: Path, overrides: list[str], evaluations: int) -> pd.DataFrame:
+    """The trial in `folder`, tested `evaluations` times (test runs of `train.eval_runs`
+    each) under `overrides`: one row per test run, as in eval.csv."""
+    import torch
+
+    from mrbench.learn.dqn import DQNAgent
+    from mrbench.trial.evaluate import Evaluator
+
+    if evaluations < 1:
+        raise ConfigError(f"--evals={evaluations} is not allowed: >= 1")
+    cfg = retest_config(folder, overrides)
+    torch.set_num_threads(int(cfg.threads))
+    torch.use_deterministic_algorithms(True)
+    networks = torch.load(folder / "checkpoints" / "final.pt", weights_only=True)
+    agents = list(cfg.robots.agents)
+    learners = {}
+    for a in agents:
+        learner = DQNAgent.from_config(cfg, np.random.default_rng(0))  # greedy: no draws
+        learner.q.load_state_dict(networks[a])
+        learners[a] = learner
+    evaluator = Evaluator(cfg, agents, int(cfg.train.eval_runs))
+    rows = []
+    try:
+        for k in range(evaluations):
+            runs, _ = evaluator.run(k, learners)
+            rows += [{"eval": k, "present": ",".join(agents), **r} for r in runs]
+    finally:
+        evaluator.close()
+    return pd.DataFrame(rows)
+
+
+def write_retest(folder: Path, overrides: list[str], table: pd.DataFrame) -> Path:
+    """`retest/<name>.csv` in the trial's folder, written atomically."""
+    path = folder / RETEST_DIR / f"{retest_name(overrides)}.csv"
+    buffer = io.StringIO()
+    table.to_csv(buffer, index=False)
+    atomic_write(path, buffer.getvalue())
+    return path

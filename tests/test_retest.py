@@ -1,0 +1,122 @@
+"""`mrbench retest`: a finished trial's final networks tested again, under its own test
+protocol (which reproduces its last evaluation) or a changed one."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from mrbench.errors import ConfigError
+from mrbench.trial.retest import retest, retest_config, retest_name
+
+
+def cli(*args: str | Path) -> subprocess.CompletedProcess:
+    command = [sys.executable, "-m", "mrbench.cli", *map(str, args)]
+    return subprocess.run(command, capture_output=True, text=True, check=False)
+
+
+@pytest.fixture
+def store(tiny_runs: Path, tmp_path: Path) -> Path:
+    """A copy of the tiny sweep's run store (retest writes into its trial folders)."""
+    shutil.copytree(tiny_runs, tmp_path / "runs")
+    return tmp_path / "runs"
+
+
+def test_a_retest_as_run_reproduces_the_last_evaluation(tiny_runs: Path) -> None:
+    """The final networks are the last evaluation's and test run j of evaluation k draws
+    from (k, j) alone, so retesting evaluation k = last gives its rows back exactly."""
+    for condition in ("none", "slow_first"):
+        folder = tiny_runs / "tiny" / f"curriculum={condition}" / "seed=0"
+        evals = pd.read_csv(folder / "eval.csv")
+        last = int(evals["eval"].max())
+        table = retest(folder, [], last + 1)
+        assert sorted(table["eval"].unique()) == list(range(last + 1))
+        mine = table[table["eval"] == last].reset_index(drop=True)
+        theirs = evals[evals["eval"] == last].reset_index(drop=True)[mine.columns]
+        pd.testing.assert_frame_equal(mine, theirs, check_dtype=False)
+
+
+def test_counterclockwise_retests_drive_against_s(store: Path) -> None:
+    done = cli("retest", store, "test.heading=counterclockwise", "--evals", "1")
+    assert done.returncode == 0, done.stderr
+    tables = sorted(store.rglob("retest/test.heading=counterclockwise.csv"))
+    assert len(tables) == 4 and done.stdout.count("test runs, mean") == 4
+    for path in tables:
+        table = pd.read_csv(path)
+        distances = table.filter(like="distance_")
+        assert len(table) == 2 and (distances.to_numpy() < 0).all()  # 2 runs, all backwards
+    # the archive keeps the retests (and still no networks)
+    assert cli("archive", store, store.parent / "results").returncode == 0
+    kept = sorted((store.parent / "results").rglob("retest/*.csv"))
+    assert [p.relative_to(store.parent / "results") for p in kept] == [
+        p.relative_to(store) for p in tables
+    ]
+    assert not list((store.parent / "results").rglob("*.pt"))
+
+
+@pytest.mark.parametrize(
+    ("args", "named"),
+    [
+        (["test.heading=up"], "test.heading='up' is not allowed"),
+        (["agent.gamma=0.5"], "only test.KEY=VALUE"),
+        (["test.max_steps=0"], "test.max_steps"),
+        (["--evals", "0"], "--evals=0 is not allowed"),
+    ],
+)
+def test_bad_retests_are_refused_before_anything_is_written(
+    store: Path, args: list[str], named: str
+) -> None:
+    done = cli("retest", store, *args)
+    assert done.returncode == 2 and named in done.stderr
+    assert "Traceback" not in done.stderr and len(done.stderr.strip().splitlines()) == 1
+    assert not list(store.rglob("retest"))
+
+
+def test_a_store_without_networks_is_refused(tiny_runs: Path, tmp_path: Path) -> None:
+    archived = cli("archive", tiny_runs, tmp_path / "results")  # keeps no networks
+    assert archived.returncode == 0, archived.stderr
+    for where, named in (
+        (tmp_path / "results", "checkpoints/final.pt"),
+        (tmp_path / "no", "no such"),
+    ):
+        done = cli("retest", where)
+        assert done.returncode == 2 and named in done.stderr, done.stderr
+    folder = tiny_runs / "tiny" / "curriculum=none" / "seed=0"
+    with pytest.raises(ConfigError, match=r"only test\.KEY=VALUE"):
+        retest_config(folder, ["test.nope=1"])
+
+
+def test_retest_names() -> None:
+    assert retest_name([]) == "as-run"
+    assert retest_name(["test.max_steps=9", "test.heading=counterclockwise"]) == (
+        "test.heading=counterclockwise,test.max_steps=9"
+    )
+
+
+def test_the_report_pairs_each_trial_on_the_evaluations_both_retests_ran(store: Path) -> None:
+    """`pair` compares as run and the retest over their shared evaluations only, and the
+    summary gets the section once a trial has both."""
+    from mrbench.report.aggregate import load
+    from mrbench.report.retests import pair
+
+    assert cli("retest", store, "--evals", "2").returncode == 0
+    assert cli("retest", store, "test.heading=counterclockwise", "--evals", "1").returncode == 0
+    exp = load([store])["tiny"]
+    trial = exp.conditions["curriculum=none"].trials[0]
+    base, other = trial.retests["as-run"], trial.retests["test.heading=counterclockwise"]
+    assert sorted(base["eval"].unique()) == [0, 1] and list(other["eval"].unique()) == [0]
+    assert pair(trial, "test.heading=counterclockwise") == (
+        base.loc[base["eval"] == 0, "steps"].mean(),
+        other["steps"].mean(),
+    )
+    assert pair(trial, "test.max_steps=9") is None
+    out = store.parent / "reports"
+    assert cli("report", store, "--out", out).returncode == 0
+    summary = (out / "tiny" / "summary.md").read_text()
+    assert "### The final networks tested again (`mrbench retest`)" in summary
+    assert "Per trial, `as run → test.heading=counterclockwise`" in summary
