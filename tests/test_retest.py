@@ -120,3 +120,27 @@ def test_the_report_pairs_each_trial_on_the_evaluations_both_retests_ran(store: 
     summary = (out / "tiny" / "summary.md").read_text()
     assert "### The final networks tested again (`mrbench retest`)" in summary
     assert "Per trial, `as run → test.heading=counterclockwise`" in summary
+
+
+def test_matched_takes_the_heading_each_trial_drove_at_the_end_of_training() -> None:
+    """A trial whose robots all drove against s late in training is scored counterclockwise;
+    one that drove along s, or mixed, as run."""
+    from mrbench.report.aggregate import Condition, Experiment, TrialData
+    from mrbench.report.retests import HEADING, matched
+
+    def trial(seed: int, slow: float, fast: float, as_run: float, ccw: float) -> TrialData:
+        train = pd.DataFrame({"progress_slow": [slow] * 6, "progress_fast": [fast] * 6})
+        retests = {
+            "as-run": pd.DataFrame({"eval": [0, 0, 1], "steps": [as_run, as_run, 0.0]}),
+            HEADING: pd.DataFrame({"eval": [0, 0], "steps": [ccw, ccw]}),  # eval 1 not run
+        }
+        config = {"robots": {"agents": {"slow": 0.5, "fast": 1.0}}}
+        return TrialData(Path(), "e", "c", seed, {}, config, train, pd.DataFrame(), retests)
+
+    trials = [
+        trial(0, -0.01, -0.02, 80, 300),
+        trial(1, 0.01, 0.02, 250, 60),
+        trial(2, 0.01, -0.02, 90, 70),
+    ]
+    exp = Experiment("e", {"c": Condition("c", trials)})
+    assert matched(exp) == {"c": {0: 300.0, 1: 250.0, 2: 90.0}}

@@ -74,11 +74,11 @@ def by_seed(exp: Experiment, name: str) -> pd.DataFrame:
 HEADING = "test.heading=counterclockwise"
 
 
-def matched(exp: Experiment) -> dict[str, dict[int, float]]:
+def matched(exp: Experiment, turn: bool = True) -> dict[str, dict[int, float]]:
     """condition → seed → the final networks' mean test-run steps tested heading the way
     round the trial's robots all drove at the end of training: counterclockwise where every
-    robot drove against s (`−…`), as run otherwise. Trials without both retests are left
-    out."""
+    robot drove against s (`−…`), as run otherwise (`turn=False`: as run everywhere, on the
+    same evaluations). Trials without both retests are left out."""
     trials = {(t.condition, t.seed): t for t in exp.trials}
     out: dict[str, dict[int, float]] = {}
     for condition, groups in stages.direction_groups(exp).items():
@@ -86,5 +86,5 @@ def matched(exp: Experiment) -> dict[str, dict[int, float]]:
             for s in seeds:
                 p = pair(trials[(condition, s)], HEADING)
                 if p is not None:
-                    out.setdefault(condition, {})[s] = p[1] if set(way) == {"−"} else p[0]
+                    out.setdefault(condition, {})[s] = p[1] if turn and set(way) == {"−"} else p[0]
     return out

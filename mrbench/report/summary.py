@@ -17,6 +17,7 @@ from mrbench.report.stats import (
     detectable_difference,
     first_reaching,
     iqm,
+    paired_difference,
     prob_improvement,
     seeds_needed,
 )
@@ -426,22 +427,37 @@ def _retest_section(exp: Experiment) -> list[str]:
             "",
             *stages.markdown(retests.by_seed(exp, name)),
         ]
-    scores = retests.matched(exp)
     names = {c.curriculum: c.name for c in exp.conditions.values()}
-    with_c, without = (
-        np.array(list(scores.get(names.get(c, ""), {}).values())) for c in ("slow_first", "none")
-    )
-    if len(with_c) > 1 and len(without) > 1:
-        comp = prob_improvement(with_c, without)
+    if "slow_first" not in names or "none" not in names:
+        return lines
+    readings = {
+        "as run (heading clockwise)": retests.matched(exp, turn=False),
+        "heading the way round each trial's robots all drove at the end of training "
+        "(counterclockwise for `−−−`, as run otherwise)": retests.matched(exp),
+    }
+    for label, scores in readings.items():
+        with_c, without = (scores.get(names[c], {}) for c in ("slow_first", "none"))
+        if min(len(with_c), len(without)) < 2:
+            continue
+        x, y = np.array(list(with_c.values())), np.array(list(without.values()))
+        comp = prob_improvement(x, y)
+        shared = sorted(set(with_c) & set(without))
+        diff = paired_difference(
+            np.array([with_c[s] for s in shared]), np.array([without[s] for s in shared])
+        )
+        wins = sum(with_c[s] > without[s] for s in shared)
         lines += [
             "",
-            "Tested heading the way round each trial's robots all drove at the end of training "
-            "(counterclockwise for `−−−`, as run otherwise): IQM with curriculum "
-            f"{iqm(with_c)} (n = {len(with_c)}), without {iqm(without)} (n = {len(without)}); "
-            f"P(curriculum higher) = {comp.probability:.2f} (Mann–Whitney p = "
-            f"{comp.p_value:.3f}). The heading is chosen after the fact from each trial's "
-            "training, so this is a reading of verdict (c), not a replacement for it.",
+            f"- The final networks tested {label}: IQM with curriculum {iqm(x)}, without "
+            f"{iqm(y)}; P(curriculum higher) = {comp.probability:.2f} (Mann–Whitney p = "
+            f"{comp.p_value:.3f}); curriculum − none on the same seeds {diff}, higher on "
+            f"{wins} of {len(shared)}.",
         ]
+    lines += [
+        "",
+        "The heading of the second reading is chosen after the fact from each trial's "
+        "training: it is a reading of verdict (c), not a replacement for it.",
+    ]
     return lines
 
 
