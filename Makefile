@@ -17,8 +17,8 @@ $(STAMP): pyproject.toml
 
 setup: $(STAMP)  ## make .venv and install mrbench with its dev tools (quick when nothing changed)
 
-test: setup  ## run the default tests (no `slow`)
-	$(BIN)/pytest -q
+test: setup  ## run the default tests (no `slow`), one pytest-xdist worker per core
+	$(BIN)/pytest -q -n auto
 
 EXTRAS  := $(VENV)/.extras
 

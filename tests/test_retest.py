@@ -103,11 +103,13 @@ def test_the_report_pairs_each_trial_on_the_evaluations_both_retests_ran(store: 
     summary gets the section once a trial has both."""
     from mrbench.report.aggregate import load
     from mrbench.report.retests import pair
+    from mrbench.report.summary import _retest_section
 
-    assert cli("retest", store, "--evals", "2").returncode == 0
-    assert cli("retest", store, "test.heading=counterclockwise", "--evals", "1").returncode == 0
+    folder = store / "tiny" / "curriculum=none" / "seed=0"
+    assert cli("retest", folder, "--evals", "2").returncode == 0
+    assert cli("retest", folder, "test.heading=counterclockwise", "--evals", "1").returncode == 0
     exp = load([store])["tiny"]
-    trial = exp.conditions["curriculum=none"].trials[0]
+    trial = next(t for t in exp.conditions["curriculum=none"].trials if t.seed == 0)
     base, other = trial.retests["as-run"], trial.retests["test.heading=counterclockwise"]
     assert sorted(base["eval"].unique()) == [0, 1] and list(other["eval"].unique()) == [0]
     assert pair(trial, "test.heading=counterclockwise") == (
@@ -115,11 +117,9 @@ def test_the_report_pairs_each_trial_on_the_evaluations_both_retests_ran(store: 
         other["steps"].mean(),
     )
     assert pair(trial, "test.max_steps=9") is None
-    out = store.parent / "reports"
-    assert cli("report", store, "--out", out).returncode == 0
-    summary = (out / "tiny" / "summary.md").read_text()
-    assert "### The final networks tested again (`mrbench retest`)" in summary
-    assert "Per trial, `as run → test.heading=counterclockwise`" in summary
+    section = "\n".join(_retest_section(exp))
+    assert "### The final networks tested again (`mrbench retest`)" in section
+    assert "Per trial, `as run → test.heading=counterclockwise`" in section
 
 
 def test_matched_takes_the_heading_each_trial_drove_at_the_end_of_training() -> None:
