@@ -132,10 +132,8 @@ def retest(
 
     overrides = overrides or []
     try:
-        if evals < 1:
-            raise ConfigError(f"--evals={evals} is not allowed: >= 1")
         folders = trial_folders(runs_dir)
-        for folder in folders:  # every refusal before any file is written
+        for folder in folders:  # every refusal of an override before any file is written
             retest_config(folder, overrides)
         for folder in folders:
             table = run_retest(folder, overrides, evals)

@@ -14,7 +14,7 @@ from typing import Any
 import pandas as pd
 import yaml
 
-from mrbench.store.runs import config_diff, upgrade
+from mrbench.store.runs import RETEST_DIR, config_diff, upgrade
 
 
 class ReportError(ValueError):
@@ -75,7 +75,7 @@ def _read_trial(meta_path: Path) -> TrialData | str:
         config = upgrade(yaml.safe_load((folder / "config.yaml").read_text()))
         train = pd.read_csv(folder / "train.csv")
         evals = pd.read_csv(folder / "eval.csv")
-        retests = {p.stem: pd.read_csv(p) for p in sorted((folder / "retest").glob("*.csv"))}
+        retests = {p.stem: pd.read_csv(p) for p in sorted((folder / RETEST_DIR).glob("*.csv"))}
     except (OSError, ValueError, yaml.YAMLError, pd.errors.EmptyDataError) as err:
         return f"unreadable: {type(err).__name__}: {str(err).splitlines()[0]}"
     return TrialData(

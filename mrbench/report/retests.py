@@ -10,8 +10,10 @@ import pandas as pd
 from mrbench.report import stages
 from mrbench.report.aggregate import Experiment, TrialData
 from mrbench.report.stats import paired_difference
+from mrbench.sim.arena import HEADINGS
+from mrbench.store.runs import AS_RUN, retest_name
 
-AS_RUN = "as-run"  # mrbench.trial.retest.AS_RUN, without importing torch's side
+HEADING = retest_name([f"test.heading={HEADINGS[1]}"])  # the starts turned round
 
 
 def changed(exp: Experiment) -> list[str]:
@@ -69,9 +71,6 @@ def by_seed(exp: Experiment, name: str) -> pd.DataFrame:
         if p is not None:
             cells.setdefault(t.condition, {})[t.seed] = f"{p[0]:.0f} → {p[1]:.0f}"
     return pd.DataFrame(cells).sort_index().fillna("–").rename_axis("seed").reset_index()
-
-
-HEADING = "test.heading=counterclockwise"
 
 
 def matched(exp: Experiment, turn: bool = True) -> dict[str, dict[int, float]]:

@@ -11,10 +11,10 @@ from pathlib import Path
 from typing import Final
 
 from mrbench.errors import ConfigError
-from mrbench.store.runs import TrialFolder, atomic_write
+from mrbench.store.runs import RETEST_DIR, TrialFolder, atomic_write
 
 FILES: Final = ("config.yaml", "overrides.yaml", "meta.json", "train.csv", "eval.csv")
-FOLDERS: Final = ("trajectories", "retest")  # retest/: `mrbench retest` tables
+FOLDERS: Final = ("trajectories", RETEST_DIR)
 
 
 def _same(src: Path, dst: Path) -> bool:

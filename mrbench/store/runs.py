@@ -86,6 +86,15 @@ def stored_config(cfg: DictConfig) -> dict[str, Any]:
     return data
 
 
+RETEST_DIR: Final = "retest"  # a trial folder's `mrbench retest` tables
+AS_RUN: Final = "as-run"  # the table of a retest without overrides
+
+
+def retest_name(overrides: list[str]) -> str:
+    """The file stem of a retest's table: its overrides, sorted, or `as-run`."""
+    return ",".join(sorted(overrides)) or AS_RUN
+
+
 def upgrade(config: Any) -> Any:
     """A stored config as the schema reads it now: keys the schema gained after the trial
     ran get the value that keeps what it computed (curriculum.hand_over=last, each stage's

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import io
 from pathlib import Path
-from typing import Final
 
 import numpy as np
 import pandas as pd
@@ -22,15 +21,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from mrbench.config import TestCfg, validate
 from mrbench.errors import ConfigError
-from mrbench.store.runs import TrialFolder, atomic_write, upgrade
-
-RETEST_DIR: Final = "retest"
-AS_RUN: Final = "as-run"  # the name of a retest without overrides
-
-
-def retest_name(overrides: list[str]) -> str:
-    """The file stem of a retest: its overrides, sorted, or `as-run`."""
-    return ",".join(sorted(overrides)) or AS_RUN
+from mrbench.store.runs import RETEST_DIR, TrialFolder, atomic_write, retest_name, upgrade
 
 
 def retest_config(folder: Path, overrides: list[str]) -> DictConfig:
