@@ -128,11 +128,11 @@ def retest(
 ) -> None:
     """Test each complete trial's final networks again under OVERRIDES, into retest/."""
     from mrbench.trial.retest import retest as run_retest
-    from mrbench.trial.retest import retest_config, trial_folders, write_retest
+    from mrbench.trial.retest import retest_config, trained_trials, write_retest
 
     overrides = overrides or []
     try:
-        folders = trial_folders(runs_dir)
+        folders = trained_trials(runs_dir)
         for folder in folders:  # every refusal of an override before any file is written
             retest_config(folder, overrides)
         for folder in folders:

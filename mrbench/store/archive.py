@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Final
 
 from mrbench.errors import ConfigError
-from mrbench.store.runs import RETEST_DIR, TrialFolder, atomic_write
+from mrbench.store.runs import RETEST_DIR, atomic_write, complete, trial_folders
 
 FILES: Final = ("config.yaml", "overrides.yaml", "meta.json", "train.csv", "eval.csv")
 FOLDERS: Final = ("trajectories", RETEST_DIR)
@@ -28,8 +28,8 @@ def archive(runs_dir: Path, dest: Path, replace: bool = False) -> list[tuple[str
     A trial already archived with other contents is refused unless `replace`."""
     if not runs_dir.is_dir():
         raise ConfigError(f"RUNS_DIR {runs_dir}: no such folder")
-    folders = sorted(m.parent for m in runs_dir.rglob("meta.json") if m.parent.name[:5] == "seed=")
-    done = [f for f in folders if TrialFolder(f).meta().get("status") == "complete"]
+    folders = trial_folders(runs_dir)
+    done = [f for f in folders if complete(f)]
     if not done:
         raise ConfigError(f"RUNS_DIR {runs_dir}: no complete trial to archive")
     # the archive's layout is <experiment>/<condition>/seed=<k>: the last three parts

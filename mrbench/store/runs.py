@@ -404,6 +404,16 @@ class TrialFolder:
 # --- the whole store -------------------------------------------------------------------
 
 
+def trial_folders(runs_dir: Path) -> list[Path]:
+    """Every trial folder (…/seed=<k>/ with a meta.json) under runs_dir, sorted."""
+    return sorted(m.parent for m in runs_dir.rglob("meta.json") if m.parent.name[:5] == "seed=")
+
+
+def complete(folder: Path) -> bool:
+    """Whether the trial in `folder` ran to its end."""
+    return TrialFolder(folder).meta().get("status") == "complete"
+
+
 def list_trials(runs_dir: Path) -> list[tuple[str, str, str, str, str]]:
     """(trial, status, steps, last evaluation, age) of every trial folder under runs_dir."""
     rows = []

@@ -21,7 +21,14 @@ from omegaconf import DictConfig, OmegaConf
 
 from mrbench.config import TestCfg, validate
 from mrbench.errors import ConfigError
-from mrbench.store.runs import RETEST_DIR, TrialFolder, atomic_write, retest_name, upgrade
+from mrbench.store.runs import (
+    RETEST_DIR,
+    atomic_write,
+    complete,
+    retest_name,
+    trial_folders,
+    upgrade,
+)
 
 
 def retest_config(folder: Path, overrides: list[str]) -> DictConfig:
@@ -41,16 +48,14 @@ def retest_config(folder: Path, overrides: list[str]) -> DictConfig:
     return validate(cfg)
 
 
-def trial_folders(runs_dir: Path) -> list[Path]:
+def trained_trials(runs_dir: Path) -> list[Path]:
     """The complete trials under `runs_dir` that kept their final networks."""
     if not runs_dir.is_dir():
         raise ConfigError(f"RUNS_DIR {runs_dir}: no such folder")
-    folders = sorted(m.parent for m in runs_dir.rglob("meta.json") if m.parent.name[:5] == "seed=")
     found = [
         f
-        for f in folders
-        if TrialFolder(f).meta().get("status") == "complete"
-        and (f / "checkpoints" / "final.pt").is_file()
+        for f in trial_folders(runs_dir)
+        if complete(f) and (f / "checkpoints" / "final.pt").is_file()
     ]
     if not found:
         raise ConfigError(
