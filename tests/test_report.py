@@ -309,11 +309,14 @@ def test_the_variants_final_scores_are_paired_with_the_same_seeds(tmp_path: Path
     assert table["seed"].tolist() == [0, 2] and np.isnan(table["none"].iloc[1])
     lines = variants.comparisons(table)
     # only seed 0 is shared: +80 against slow_first, +50 against none, one seed: no interval
+    # and one seed can give no p below 1
+    tail = (
+        "higher on 1 of 1 seeds; Wilcoxon signed-rank p = 1.000 "
+        "(the smallest 1 seeds can give: 1.000)"
+    )
     assert lines == [
-        "- `slow_first_eps` − `none`, same seeds: 50.0 (n = 1, no interval) steps; higher on "
-        "1 of 1 seeds",
-        "- `slow_first_eps` − `slow_first`, same seeds: 80.0 (n = 1, no interval) steps; "
-        "higher on 1 of 1 seeds",
+        f"- `slow_first_eps` − `none`, same seeds: 50.0 (n = 1, no interval) steps; {tail}",
+        f"- `slow_first_eps` − `slow_first`, same seeds: 80.0 (n = 1, no interval) steps; {tail}",
     ]
     report(exp, tmp_path / "out")
     summary = (tmp_path / "out" / "summary.md").read_text()

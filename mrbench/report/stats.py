@@ -2,7 +2,8 @@
 
 Bands are 95 % percentile-bootstrap intervals of the mean over seeds; the IQM is
 `trim_mean(x, 0.25)` with its bootstrap interval; P(improvement) is the Mann–Whitney
-U statistic over n·m (rliable's definition, with ties counted half).
+U statistic over n·m (rliable's definition, with ties counted half); paired seeds get the
+Wilcoxon signed-rank test.
 """
 
 from __future__ import annotations
@@ -126,3 +127,19 @@ def paired_difference(x: np.ndarray, y: np.ndarray) -> Estimate:
     diff = np.asarray(x, dtype=np.float64) - np.asarray(y, dtype=np.float64)
     low, high = _bootstrap(diff, np.mean)
     return Estimate(float(diff.mean()), float(low), float(high), len(diff))
+
+
+def signed_rank_p(x: np.ndarray, y: np.ndarray) -> float:
+    """Two-sided Wilcoxon signed-rank p of x − y over paired seeds (exact where there are no
+    ties or zero differences); NaN where every difference is zero or there is none.
+    With n seeds it is never below 2 / 2ⁿ (0.0625 for 5): the smallest `smallest_p` says."""
+    diff = np.asarray(x, dtype=np.float64) - np.asarray(y, dtype=np.float64)
+    if not np.any(diff):
+        return float("nan")
+    return float(stats.wilcoxon(diff).pvalue)
+
+
+def smallest_p(n: int) -> float:
+    """The smallest two-sided p a signed-rank test of n paired values can give: every
+    difference the same sign, 2 of the 2ⁿ equally likely sign patterns under no effect."""
+    return 2.0 / 2**n

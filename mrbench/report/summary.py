@@ -20,6 +20,7 @@ from mrbench.report.stats import (
     paired_difference,
     prob_improvement,
     seeds_needed,
+    signed_rank_p,
 )
 
 # SPEC §2: our defaults where the paper is silent, as config keys.
@@ -442,16 +443,15 @@ def _retest_section(exp: Experiment) -> list[str]:
         x, y = np.array(list(with_c.values())), np.array(list(without.values()))
         comp = prob_improvement(x, y)
         shared = sorted(set(with_c) & set(without))
-        diff = paired_difference(
-            np.array([with_c[s] for s in shared]), np.array([without[s] for s in shared])
-        )
-        wins = sum(with_c[s] > without[s] for s in shared)
+        paired = [np.array([scores[s] for s in shared]) for scores in (with_c, without)]
+        wins = int((paired[0] > paired[1]).sum())
         lines += [
             "",
             f"- The final networks tested {label}: IQM with curriculum {iqm(x)}, without "
             f"{iqm(y)}; P(curriculum higher) = {comp.probability:.2f} (Mann–Whitney p = "
-            f"{comp.p_value:.3f}); curriculum − none on the same seeds {diff}, higher on "
-            f"{wins} of {len(shared)}.",
+            f"{comp.p_value:.3f}); curriculum − none on the same seeds "
+            f"{paired_difference(*paired)}, higher on {wins} of {len(shared)} (Wilcoxon "
+            f"signed-rank p = {signed_rank_p(*paired):.3f}).",
         ]
     lines += [
         "",

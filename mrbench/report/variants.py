@@ -10,7 +10,7 @@ import pandas as pd
 from mrbench.report import stages
 from mrbench.report.aggregate import Experiment
 from mrbench.report.settings import settings
-from mrbench.report.stats import paired_difference
+from mrbench.report.stats import paired_difference, signed_rank_p, smallest_p
 
 
 def side_by_side(exp: Experiment, finals: dict[str, dict[int, float]]) -> pd.DataFrame:
@@ -32,18 +32,21 @@ def side_by_side(exp: Experiment, finals: dict[str, dict[int, float]]) -> pd.Dat
 
 def comparisons(table: pd.DataFrame) -> list[str]:
     """Per variant and paper condition: the paired mean difference of final scores with
-    its interval, and on how many of the shared seeds the variant scores higher."""
+    its interval, on how many of the shared seeds the variant scores higher, and the
+    signed-rank test's p beside the smallest p that many seeds can give."""
     lines = []
     for variant, rows in table.groupby("variant", sort=False):
         for curriculum in settings().paper_conditions:
             both = rows.dropna(subset=[curriculum])
             if both.empty:
                 continue
-            diff = paired_difference(both["final"].to_numpy(), both[curriculum].to_numpy())
-            wins = int((both["final"] > both[curriculum]).sum())
+            x, y = both["final"].to_numpy(), both[curriculum].to_numpy()
+            wins = int((x > y).sum())
             lines.append(
-                f"- `{variant}` − `{curriculum}`, same seeds: {diff} steps; higher on "
-                f"{wins} of {len(both)} seeds"
+                f"- `{variant}` − `{curriculum}`, same seeds: {paired_difference(x, y)} steps; "
+                f"higher on {wins} of {len(both)} seeds; Wilcoxon signed-rank p = "
+                f"{signed_rank_p(x, y):.3f} (the smallest {len(both)} seeds can give: "
+                f"{smallest_p(len(both)):.3f})"
             )
     return lines
 
