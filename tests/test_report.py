@@ -307,6 +307,10 @@ def test_the_variants_final_scores_are_paired_with_the_same_seeds(tmp_path: Path
         "slow_first": 120.0,
     }
     assert table["seed"].tolist() == [0, 2] and np.isnan(table["none"].iloc[1])
+    # scores of only some trials (the retested ones): the variant's other seeds drop out
+    some = variants.side_by_side(exp, {"curriculum=slow_first_eps": {2: 1.0}})
+    assert some[["seed", "final"]].to_dict("records") == [{"seed": 2, "final": 1.0}]
+    assert some[["none", "slow_first"]].isna().all(axis=None)
     lines = variants.comparisons(table)
     # only seed 0 is shared: +80 against slow_first, +50 against none, one seed: no interval
     # and one seed can give no p below 1

@@ -466,7 +466,7 @@ def _variants_section(exp: Experiment) -> list[str]:
     table = variants.side_by_side(exp, finals_by_seed(exp))
     if table.empty:
         return []
-    return [
+    lines = [
         "",
         "### The variants beside the paper's conditions: final scores on the same seeds",
         "",
@@ -474,6 +474,17 @@ def _variants_section(exp: Experiment) -> list[str]:
         "",
         *variants.markdown(table),
     ]
+    readings = {
+        "tested again as run (heading clockwise)": retests.matched(exp, turn=False),
+        "tested again heading the way round each trial's robots all drove at the end of "
+        "training (chosen after the fact)": retests.matched(exp),
+    }
+    for label, scores in readings.items():
+        retested = variants.side_by_side(exp, scores)
+        if not retested.empty:
+            lines += ["", f"The final networks {label} (`mrbench retest`):", ""]
+            lines += variants.comparisons(retested)
+    return lines
 
 
 def _stage_lengths(exp: Experiment) -> list[int]:

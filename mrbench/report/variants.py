@@ -15,17 +15,20 @@ from mrbench.report.stats import paired_difference, signed_rank_p, smallest_p
 
 def side_by_side(exp: Experiment, finals: dict[str, dict[int, float]]) -> pd.DataFrame:
     """One row per variant and seed it ran: its final score beside those of the paper's
-    conditions on that seed (`finals`: condition → seed → final score)."""
+    conditions on that seed (`finals`: condition → seed → final score; seeds a variant
+    lacks a score for are left out)."""
     paper = {c.curriculum: c.name for c in exp.conditions.values()}
     rows = []
     for cond in exp.conditions.values():
         if cond.curriculum in settings().paper_conditions:
             continue
         for seed in cond.seeds:
+            if seed not in finals.get(cond.name, {}):
+                continue
             row = {"variant": cond.curriculum, "seed": seed, "final": finals[cond.name][seed]}
             for curriculum in settings().paper_conditions:
                 name = paper.get(curriculum)
-                row[curriculum] = finals[name].get(seed, np.nan) if name else np.nan
+                row[curriculum] = finals.get(name, {}).get(seed, np.nan) if name else np.nan
             rows.append(row)
     return pd.DataFrame(rows)
 

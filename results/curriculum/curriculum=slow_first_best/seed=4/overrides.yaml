@@ -1,0 +1,4 @@
+- seed=4
+- curriculum=slow_first_best
+- +experiment=variants
+- run.dir=/work/paper_runs
