@@ -28,6 +28,8 @@ KEYS = {
     "trial_updates",
     "trial_floor_s",
     "floor_ratio",
+    "floor_ratio_same_minutes",
+    "matmul_peak_during_trials",
     "floor_ratio_needed_work",
     "update_gflop_whole_image",
     "update_convolutions",
@@ -140,6 +142,11 @@ def test_the_projection_takes_the_archives_test_runs_and_times_by_hand(tmp_path:
     assert out["floor_ratio_needed_work"]["none"] == pytest.approx(6_240 / (floor / 2))
     assert out["measured_trial_s"]["none"] == [3600.0]  # seed 0 only: one go, this CPU
     assert out["measured_floor_ratio"]["none"] == pytest.approx(3600 / floor)
+    assert out["floor_ratio_same_minutes"] == {}  # no peak measured beside the trials
+    # the VM at half speed while the short trials ran: the floor then was twice as long
+    then = project(results | {"matmul_peak_during_trials": {"fp32": 20.0}}, 2, [none], tmp_path)
+    assert then["floor_ratio_same_minutes"]["none"] == pytest.approx(6_240 / (2 * floor))
+    assert then["floor_ratio"]["none"] == pytest.approx(6_240 / floor)
     empty = project(results, 2, [none], tmp_path / "none")
     assert empty["test_run_steps"]["none"] == 500 and empty["measured_trial_s"]["none"] == []
 
@@ -182,3 +189,31 @@ def test_side_by_side_timing_runs_each_function_in_alternating_rounds() -> None:
     assert set(times) == {"a", "b"} and all(t >= 0 for t in times.values())
     # one warm-up call each, then five rounds of two calls, a's round before b's
     assert calls == ["a", "b"] + ["a", "a", "b", "b"] * 5
+
+
+def test_the_peak_beside_the_short_trials_is_measured_before_and_after_them(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    from mrbench.bench import measure
+
+    calls: list[str] = []
+    speeds = iter([60.0, 2.0, 100.0, 4.0])  # fp32, bf16 before; fp32, bf16 after
+
+    def peak(dtype: Any, device: str = "cpu") -> float:
+        calls.append(f"peak {dtype}")
+        return next(speeds)
+
+    def rates(*args: Any) -> dict[str, float]:
+        calls.append("trials")
+        return {"3_robots": 1.0}
+
+    monkeypatch.setattr(measure, "matmul_peak", peak)
+    monkeypatch.setattr(measure, "trial_rates", rates)
+    got = measure.trial_rates_and_peaks([], 10, [["slow"]], "bf16", "cpu")
+    assert got == ({"3_robots": 1.0}, {"fp32": 80.0, "bf16": 3.0})
+    assert calls[2] == "trials" and len(calls) == 5
+    calls.clear()
+    speeds = iter([60.0, 100.0])
+    # fp32 trials: their floor needs no bf16 peak (slow to measure where it is emulated)
+    assert measure.trial_rates_and_peaks([], 10, [], "fp32", "cpu")[1] == {"fp32": 80.0}
+    assert calls == ["peak torch.float32", "trials", "peak torch.float32"]

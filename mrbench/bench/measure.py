@@ -261,10 +261,16 @@ def bench(
     trial_conf.append(f"agent.precision={jobs[0].agent.precision}")
     results["trial_steps_per_s"] = trial_rates(trial_conf, steps, 1, teams)
     with ProcessPoolExecutor(cores, mp_context=multiprocessing.get_context("spawn")) as pool:
-        futures = [pool.submit(trial_rates, trial_conf, steps, 1, teams) for _ in range(cores)]
-        parallel = [future.result() for future in futures]
+        futures = [
+            pool.submit(trial_rates_and_peaks, trial_conf, steps, teams, precision, device)
+            for _ in range(cores)
+        ]
+        parallel, peaks = zip(*(future.result() for future in futures), strict=True)
     results["trial_steps_per_s_all_cores"] = {
         key: float(np.mean([p[key] for p in parallel])) for key in parallel[0]
+    }
+    results["matmul_peak_during_trials"] = {
+        key: float(np.mean([p[key] for p in peaks])) for key in peaks[0]
     }
     everyone = f"{len(teams[-1])}_robots_updates"
     one = trial_rates(trial_conf, steps, cores, teams[-1:], [everyone])
@@ -310,6 +316,24 @@ def trial_rates(
         )
         evaluator.close()
     return rates
+
+
+def trial_rates_and_peaks(
+    overrides: list[str], steps: int, teams: list[list[str]], precision: str, device: str
+) -> tuple[dict[str, float], dict[str, float]]:
+    """`trial_rates` on one thread, and the matmul peak of the dtypes the trial floor
+    needs (fp32, and bf16 where the trial runs in it), each the mean of one measurement
+    just before and one just after the short trials. A VM's speed drifts by 30 % and more
+    within minutes, so a floor from a peak measured minutes earlier mixes that drift into
+    the floor ratio; this peak shares the trials' minutes. Top-level: worker processes run
+    it."""
+    torch.set_num_threads(1)
+    dtypes = {"fp32": torch.float32} | ({"bf16": torch.bfloat16} if precision == "bf16" else {})
+    before = {k: matmul_peak(t, device) for k, t in dtypes.items()}
+    rates = trial_rates(overrides, steps, 1, teams)
+    torch.set_num_threads(1)
+    after = {k: matmul_peak(t, device) for k, t in dtypes.items()}
+    return rates, {k: (before[k] + after[k]) / 2 for k in dtypes}
 
 
 # what a user types and expects at once: help, a refusal, the store's listing

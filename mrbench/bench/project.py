@@ -140,6 +140,10 @@ def project(
         # whole image; floor_ratio_needed_work: on the part of it the Q-values depend on
         whole = results.get("update_gflop_whole_image", results["update_gflop"])
         floor = floor_seconds(updates, whole, peaks, precision)
+        # the same floor at the peak measured in the minutes the trial rates were
+        during = results.get("matmul_peak_during_trials")
+        if during:
+            floor_then = floor_seconds(updates, whole, peaks | during, precision)
         needed = floor_seconds(updates, results["update_gflop"], peaks, precision)
         seconds = trial_seconds(c, rates, test_step_s, steps)
         walls = wall_seconds_here(folders, precision)
@@ -149,6 +153,8 @@ def project(
         out["trial_updates"][name] = updates
         out["trial_floor_s"][name] = floor
         out["floor_ratio"][name] = seconds / floor
+        if during:
+            out["floor_ratio_same_minutes"][name] = seconds / floor_then
         out["floor_ratio_needed_work"][name] = seconds / needed
         if convolutions:  # the most any change can gain that keeps these conv kernels
             bound = trial_seconds(c, rates, test_step_s, steps, convolutions["ms"] / 1e3)
@@ -170,8 +176,10 @@ def project(
         "between short trials with and without updates; floor_ratio_convolutions_only: the "
         "same with each update costing only its convolutions, timed alone; trial_floor_s: "
         "updates × update_gflop_whole_image (the paper's network on the whole image) at "
-        "the matmul peak; floor_ratio_needed_work: against updates × update_gflop (the "
-        "image part the Q-values depend on, which is what the update computes); "
+        "the matmul peak (floor_ratio_same_minutes: at matmul_peak_during_trials, measured "
+        "by each short-trial process just before and after its trials); "
+        "floor_ratio_needed_work: against updates × update_gflop (the image part the "
+        "Q-values depend on, which is what the update computes); "
         "measured_trial_s: the archive's trials that ran in one go on this CPU model and "
         "flags in this precision, start to end"
     )
@@ -185,6 +193,7 @@ PROJECTION_KEYS = (
     "trial_updates",
     "trial_floor_s",
     "floor_ratio",
+    "floor_ratio_same_minutes",
     "floor_ratio_needed_work",
     "floor_ratio_convolutions_only",
     "archived_trials",

@@ -77,6 +77,13 @@ def table(results: dict[str, Any]) -> str:
             f"floor {floor / 60:.0f} min ({results['trial_updates'][name]:,} updates at the "
             f"matmul peak, whole image), floor_ratio {results['floor_ratio'][name]:.2f}"
         )
+        then = results.get("floor_ratio_same_minutes", {}).get(name)
+        if then:
+            peak = results["matmul_peak_during_trials"]["fp32"]
+            lines.append(
+                f"  at the fp32 peak measured during the short trials ({peak:.0f} GFLOP/s): "
+                f"floor_ratio {then:.2f}"
+            )
         needed = results.get("floor_ratio_needed_work", {}).get(name)
         if needed:
             lines.append(f"  against the work the Q-values need: floor_ratio {needed:.2f}")
