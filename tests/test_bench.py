@@ -199,7 +199,7 @@ def test_the_peak_beside_the_short_trials_is_measured_before_and_after_them(
     calls: list[str] = []
     speeds = iter([60.0, 2.0, 100.0, 4.0])  # fp32, bf16 before; fp32, bf16 after
 
-    def peak(dtype: Any, device: str = "cpu") -> float:
+    def peak(dtype: Any, device: str = "cpu", sync: Any = None) -> float:
         calls.append(f"peak {dtype}")
         return next(speeds)
 
