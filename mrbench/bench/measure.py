@@ -332,7 +332,6 @@ def trial_rates_and_peaks(
     dtypes = {"fp32": torch.float32} | ({"bf16": torch.bfloat16} if precision == "bf16" else {})
     before = {k: matmul_peak(t, device, sync) for k, t in dtypes.items()}
     rates = trial_rates(overrides, steps, 1, teams)
-    torch.set_num_threads(1)
     after = {k: matmul_peak(t, device, sync) for k, t in dtypes.items()}
     return rates, {k: (before[k] + after[k]) / 2 for k in dtypes}
 

@@ -140,10 +140,6 @@ def project(
         # whole image; floor_ratio_needed_work: on the part of it the Q-values depend on
         whole = results.get("update_gflop_whole_image", results["update_gflop"])
         floor = floor_seconds(updates, whole, peaks, precision)
-        # the same floor at the peak measured in the minutes the trial rates were
-        during = results.get("matmul_peak_during_trials")
-        if during:
-            floor_then = floor_seconds(updates, whole, peaks | during, precision)
         needed = floor_seconds(updates, results["update_gflop"], peaks, precision)
         seconds = trial_seconds(c, rates, test_step_s, steps)
         walls = wall_seconds_here(folders, precision)
@@ -153,8 +149,10 @@ def project(
         out["trial_updates"][name] = updates
         out["trial_floor_s"][name] = floor
         out["floor_ratio"][name] = seconds / floor
+        during = results.get("matmul_peak_during_trials")  # the peak in the rates' minutes
         if during:
-            out["floor_ratio_same_minutes"][name] = seconds / floor_then
+            then = floor_seconds(updates, whole, peaks | during, precision)
+            out["floor_ratio_same_minutes"][name] = seconds / then
         out["floor_ratio_needed_work"][name] = seconds / needed
         if convolutions:  # the most any change can gain that keeps these conv kernels
             bound = trial_seconds(c, rates, test_step_s, steps, convolutions["ms"] / 1e3)

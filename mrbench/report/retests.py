@@ -14,6 +14,7 @@ from mrbench.sim.arena import HEADINGS
 from mrbench.store.runs import AS_RUN, retest_name
 
 HEADING = retest_name([f"test.heading={HEADINGS[1]}"])  # the starts turned round
+AS_RUN_READING, WAY_ROUND_READING = "as run", "way round"  # the keys of `readings`
 
 
 def changed(exp: Experiment) -> list[str]:
@@ -87,3 +88,9 @@ def matched(exp: Experiment, turn: bool = True) -> dict[str, dict[int, float]]:
                 if p is not None:
                     out.setdefault(condition, {})[s] = p[1] if turn and set(way) == {"−"} else p[0]
     return out
+
+
+def readings(exp: Experiment) -> dict[str, dict[str, dict[int, float]]]:
+    """The two readings of the final networks the report compares conditions on: as run,
+    and each trial tested the way round its robots drove at the end (`matched`)."""
+    return {AS_RUN_READING: matched(exp, turn=False), WAY_ROUND_READING: matched(exp)}

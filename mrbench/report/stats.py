@@ -143,3 +143,19 @@ def smallest_p(n: int) -> float:
     """The smallest two-sided p a signed-rank test of n paired values can give: every
     difference the same sign, 2 of the 2ⁿ equally likely sign patterns under no effect."""
     return 2.0 / 2**n
+
+
+@dataclass(frozen=True)
+class Paired:
+    """x against y over paired seeds: the mean difference with its interval, on how many
+    seeds x is higher, and the signed-rank test's p."""
+
+    difference: Estimate
+    wins: int
+    p_value: float
+
+
+def paired(x: np.ndarray, y: np.ndarray) -> Paired:
+    """`paired_difference`, the seeds where x > y, and `signed_rank_p` of x against y."""
+    x, y = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
+    return Paired(paired_difference(x, y), int((x > y).sum()), signed_rank_p(x, y))

@@ -17,10 +17,9 @@ from mrbench.report.stats import (
     detectable_difference,
     first_reaching,
     iqm,
-    paired_difference,
+    paired,
     prob_improvement,
     seeds_needed,
-    signed_rank_p,
 )
 
 # SPEC §2: our defaults where the paper is silent, as config keys.
@@ -431,27 +430,26 @@ def _retest_section(exp: Experiment) -> list[str]:
     names = {c.curriculum: c.name for c in exp.conditions.values()}
     if "slow_first" not in names or "none" not in names:
         return lines
-    readings = {
-        "as run (heading clockwise)": retests.matched(exp, turn=False),
-        "heading the way round each trial's robots all drove at the end of training "
-        "(counterclockwise for `−−−`, as run otherwise)": retests.matched(exp),
+    labels = {
+        retests.AS_RUN_READING: "as run (heading clockwise)",
+        retests.WAY_ROUND_READING: "heading the way round each trial's robots all drove at the "
+        "end of training (counterclockwise for `−−−`, as run otherwise)",
     }
-    for label, scores in readings.items():
+    for reading, scores in retests.readings(exp).items():
         with_c, without = (scores.get(names[c], {}) for c in ("slow_first", "none"))
         if min(len(with_c), len(without)) < 2:
             continue
         x, y = np.array(list(with_c.values())), np.array(list(without.values()))
         comp = prob_improvement(x, y)
         shared = sorted(set(with_c) & set(without))
-        paired = [np.array([scores[s] for s in shared]) for scores in (with_c, without)]
-        wins = int((paired[0] > paired[1]).sum())
+        same = paired(*(np.array([c[s] for s in shared]) for c in (with_c, without)))
         lines += [
             "",
-            f"- The final networks tested {label}: IQM with curriculum {iqm(x)}, without "
-            f"{iqm(y)}; P(curriculum higher) = {comp.probability:.2f} (Mann–Whitney p = "
-            f"{comp.p_value:.3f}); curriculum − none on the same seeds "
-            f"{paired_difference(*paired)}, higher on {wins} of {len(shared)} (Wilcoxon "
-            f"signed-rank p = {signed_rank_p(*paired):.3f}).",
+            f"- The final networks tested {labels[reading]}: IQM with curriculum {iqm(x)}, "
+            f"without {iqm(y)}; P(curriculum higher) = {comp.probability:.2f} (Mann–Whitney "
+            f"p = {comp.p_value:.3f}); curriculum − none on the same seeds {same.difference}, "
+            f"higher on {same.wins} of {len(shared)} (Wilcoxon signed-rank p = "
+            f"{same.p_value:.3f}).",
         ]
     lines += [
         "",
@@ -474,15 +472,19 @@ def _variants_section(exp: Experiment) -> list[str]:
         "",
         *variants.markdown(table),
     ]
-    readings = {
-        "tested again as run (heading clockwise)": retests.matched(exp, turn=False),
-        "tested again heading the way round each trial's robots all drove at the end of "
-        "training (chosen after the fact)": retests.matched(exp),
+    labels = {
+        retests.AS_RUN_READING: "as run (heading clockwise)",
+        retests.WAY_ROUND_READING: "heading the way round each trial's robots all drove at "
+        "the end of training (chosen after the fact)",
     }
-    for label, scores in readings.items():
+    for reading, scores in retests.readings(exp).items():
         retested = variants.side_by_side(exp, scores)
         if not retested.empty:
-            lines += ["", f"The final networks {label} (`mrbench retest`):", ""]
+            lines += [
+                "",
+                f"The final networks tested again {labels[reading]} (`mrbench retest`):",
+                "",
+            ]
             lines += variants.comparisons(retested)
     return lines
 

@@ -10,7 +10,7 @@ import pandas as pd
 from mrbench.report import stages
 from mrbench.report.aggregate import Experiment
 from mrbench.report.settings import settings
-from mrbench.report.stats import paired_difference, signed_rank_p, smallest_p
+from mrbench.report.stats import paired, smallest_p
 
 
 def side_by_side(exp: Experiment, finals: dict[str, dict[int, float]]) -> pd.DataFrame:
@@ -43,12 +43,11 @@ def comparisons(table: pd.DataFrame) -> list[str]:
             both = rows.dropna(subset=[curriculum])
             if both.empty:
                 continue
-            x, y = both["final"].to_numpy(), both[curriculum].to_numpy()
-            wins = int((x > y).sum())
+            comp = paired(both["final"].to_numpy(), both[curriculum].to_numpy())
             lines.append(
-                f"- `{variant}` − `{curriculum}`, same seeds: {paired_difference(x, y)} steps; "
-                f"higher on {wins} of {len(both)} seeds; Wilcoxon signed-rank p = "
-                f"{signed_rank_p(x, y):.3f} (the smallest {len(both)} seeds can give: "
+                f"- `{variant}` − `{curriculum}`, same seeds: {comp.difference} steps; "
+                f"higher on {comp.wins} of {len(both)} seeds; Wilcoxon signed-rank p = "
+                f"{comp.p_value:.3f} (the smallest {len(both)} seeds can give: "
                 f"{smallest_p(len(both)):.3f})"
             )
     return lines
