@@ -30,6 +30,7 @@ KEYS = {
     "floor_ratio",
     "floor_ratio_same_minutes",
     "matmul_peak_during_trials",
+    "update_in_loop",
     "floor_ratio_needed_work",
     "update_gflop_whole_image",
     "update_convolutions",
@@ -191,29 +192,79 @@ def test_side_by_side_timing_runs_each_function_in_alternating_rounds() -> None:
     assert calls == ["a", "b"] + ["a", "a", "b", "b"] * 5
 
 
-def test_the_peak_beside_the_short_trials_is_measured_before_and_after_them(
+def test_the_peak_beside_the_short_trials_is_sampled_between_their_steps(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     from mrbench.bench import measure
 
-    calls: list[str] = []
-    speeds = iter([60.0, 2.0, 100.0, 4.0])  # fp32, bf16 before; fp32, bf16 after
+    made: list[Any] = []
 
-    def peak(dtype: Any, device: str = "cpu", sync: Any = None) -> float:
-        calls.append(f"peak {dtype}")
-        return next(speeds)
+    class Probe:
+        def __init__(self, dtypes: dict[str, Any], device: str, sync: Any) -> None:
+            self.dtypes, self.calls = dtypes, 0
+            made.append(self)
 
-    def rates(*args: Any) -> dict[str, float]:
-        calls.append("trials")
+        def __call__(self) -> None:
+            self.calls += 1
+
+        def peaks(self) -> dict[str, float]:
+            return dict.fromkeys(self.dtypes, 70.0)
+
+    def rates(*args: Any, probe: Any = None) -> dict[str, float]:
+        assert probe is made[-1] and probe.calls == 1  # one sample before the first trial
         return {"3_robots": 1.0}
 
-    monkeypatch.setattr(measure, "matmul_peak", peak)
+    monkeypatch.setattr(measure, "PeakProbe", Probe)
     monkeypatch.setattr(measure, "trial_rates", rates)
     got = measure.trial_rates_and_peaks([], 10, [["slow"]], "bf16", "cpu")
-    assert got == ({"3_robots": 1.0}, {"fp32": 80.0, "bf16": 3.0})
-    assert calls[2] == "trials" and len(calls) == 5
-    calls.clear()
-    speeds = iter([60.0, 100.0])
+    assert got == ({"3_robots": 1.0}, {"fp32": 70.0, "bf16": 70.0})
     # fp32 trials: their floor needs no bf16 peak (slow to measure where it is emulated)
-    assert measure.trial_rates_and_peaks([], 10, [], "fp32", "cpu")[1] == {"fp32": 80.0}
-    assert calls == ["peak torch.float32", "trials", "peak torch.float32"]
+    assert measure.trial_rates_and_peaks([], 10, [], "fp32", "cpu")[1] == {"fp32": 70.0}
+
+
+def test_the_peak_probe_takes_the_harmonic_mean_of_its_samples() -> None:
+    import torch
+
+    from mrbench.bench.measure import PeakProbe
+
+    probe = PeakProbe({"fp32": torch.float32})
+    probe()
+    assert len(probe.samples["fp32"]) == 1 and probe.samples["fp32"][0] > 0
+    probe.samples["fp32"] = [60.0, 100.0]  # the floor's time: 1/60 and 1/100 per GFLOP
+    assert probe.peaks() == {"fp32": pytest.approx(75.0)}  # 2 / (1/60 + 1/100)
+
+
+def test_a_short_trial_leaves_its_probes_time_out(monkeypatch: pytest.MonkeyPatch) -> None:
+    from types import SimpleNamespace
+
+    from mrbench.bench import measure
+
+    clock = [0.0]
+
+    def perf_counter() -> float:  # one second per reading, so the loop's time is known
+        clock[0] += 1
+        return clock[0]
+
+    class Probe:
+        every, calls = 2, 0
+
+        def __call__(self) -> None:
+            self.calls += 1
+            clock[0] += 100  # a probe's 100 s must not count
+
+    monkeypatch.setattr(measure, "time", SimpleNamespace(perf_counter=perf_counter))
+    probe = Probe()
+    cfg = compose(["agent.replay_capacity=1000"])
+    rate = measure._steps_per_s(cfg, ["slow"], False, 4, probe)  # type: ignore[arg-type]
+    assert probe.calls == 2  # after steps 2 and 4
+    # readings: start 1; pauses 2 → 103 and 104 → 205 (202 s paused); end 206: 3 s of steps
+    assert rate == pytest.approx(4 / 3)
+
+
+def test_the_update_in_the_loop_is_timed_beside_the_update_alone() -> None:
+    from mrbench.bench.measure import update_in_loop
+
+    got = update_in_loop(["agent.replay_capacity=1000", "agent.precision=fp32"], 2, 2)
+    assert got["rounds"] == 2 and got["in_loop_ms"] > 0 and got["alone_ms"] > 0
+    low, high = got["ratio_range"]
+    assert low <= got["ratio"] <= high

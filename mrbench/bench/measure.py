@@ -47,10 +47,14 @@ def _round(fn: Callable[[], Any], repeat: int, sync: Callable[[], Any] | None) -
 
 
 def _time(
-    fn: Callable[[], Any], repeat: int, warmup: int = 3, sync: Callable[[], Any] | None = None
+    fn: Callable[[], Any],
+    repeat: int,
+    warmup: int = 3,
+    sync: Callable[[], Any] | None = None,
+    rounds: int = 5,
 ) -> float:
-    """Seconds per call, the best of five rounds of `repeat` calls."""
-    return _time_side_by_side({"fn": fn}, repeat, warmup, sync)["fn"]
+    """Seconds per call, the best of `rounds` rounds of `repeat` calls."""
+    return _time_side_by_side({"fn": fn}, repeat, warmup, sync, rounds)["fn"]
 
 
 def _time_side_by_side(
@@ -58,15 +62,16 @@ def _time_side_by_side(
     repeat: int,
     warmup: int = 3,
     sync: Callable[[], Any] | None = None,
+    rounds: int = 5,
 ) -> dict[str, float]:
-    """Seconds per call of each, the best of five rounds taken in turn: the machine's
+    """Seconds per call of each, the best of `rounds` rounds taken in turn: the machine's
     timings vary by 10-30 % from moment to moment (a VM's neighbours), and alternating
     rounds lets that drift slow every function alike."""
     for fn in fns.values():
         for _ in range(warmup):
             fn()
     best = dict.fromkeys(fns, float("inf"))
-    for _ in range(5):
+    for _ in range(rounds):
         for name, fn in fns.items():
             best[name] = min(best[name], _round(fn, repeat, sync))
     return best
@@ -87,6 +92,42 @@ def matmul_peak(
     n = 1024 if device == "cpu" else 8192
     a, b = (torch.randn(n, n, dtype=dtype, device=device) for _ in range(2))
     return 2 * n**3 / _time(lambda: a @ b, 5, sync=sync) / 1e9
+
+
+class PeakProbe:
+    """The matmul peak sampled between stretches of a short trial, so the floor is taken
+    at the speed the machine had in the trial's own seconds. A VM's speed drifts by 30 %
+    and more within a minute; a peak measured apart from the trial (and as the best of
+    rounds) compares the trial's mean speed with the VM's fastest moment."""
+
+    def __init__(
+        self,
+        dtypes: dict[str, torch.dtype],
+        device: str = "cpu",
+        sync: Callable[[], Any] | None = None,
+        every: int = 25,
+    ) -> None:
+        self.every = every  # trial steps between samples
+        n = 1024 if device == "cpu" else 8192
+        self.flop = 2 * n**3
+        self.operands = {
+            k: [torch.randn(n, n, dtype=t, device=device) for _ in range(2)]
+            for k, t in dtypes.items()
+        }
+        self.sync = sync
+        self.samples: dict[str, list[float]] = {k: [] for k in dtypes}  # GFLOP/s
+
+    def __call__(self) -> None:
+        """One sample of each dtype: the best of three calls in a row (the first brings
+        the operands back into cache after the trial's steps)."""
+        for name, (a, b) in self.operands.items():
+            seconds = _time(lambda a=a, b=b: a @ b, 1, 0, self.sync, rounds=3)
+            self.samples[name].append(self.flop / seconds / 1e9)
+
+    def peaks(self) -> dict[str, float]:
+        """Each dtype's harmonic mean of its samples: the floor's time at each moment is
+        FLOP / peak, so the mean floor over the moments is FLOP / this."""
+        return {k: len(v) / sum(1 / x for x in v) for k, v in self.samples.items() if v}
 
 
 def _agent(cfg: Any, seed: int = 0) -> DQNAgent:
@@ -280,6 +321,7 @@ def bench(
         f"{cores}_processes_x_1_thread_steps_per_s": sum(p[everyone] for p in parallel),
         "note": "three-robot training steps with updates per second, the whole machine",
     }
+    results["update_in_loop"] = update_in_loop(trial_conf)
     results["cli_s"] = cli_seconds()
     results["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     results.update(project(results, cores, jobs, archive))
@@ -292,9 +334,11 @@ def trial_rates(
     threads: int,
     teams: list[list[str]],
     keys: list[str] | None = None,
+    probe: PeakProbe | None = None,
 ) -> dict[str, float]:
     """Steps per second of short real trials (each team of robots, with and without
-    updates) and one evaluation's ms per test-run step, on `threads` torch threads.
+    updates) and one evaluation's ms per test-run step, on `threads` torch threads;
+    `probe` samples the matmul peak between their stretches (its time not counted).
     Top-level: worker processes run it too."""
     torch.set_num_threads(threads)
     keep_freed_memory()
@@ -305,7 +349,7 @@ def trial_rates(
         for learn in (False, True):
             key = f"{len(present)}_robots{'_updates' if learn else ''}"
             if keys is None or key in keys:
-                rates[key] = _steps_per_s(cfg, present, learn, steps)
+                rates[key] = _steps_per_s(cfg, present, learn, steps, probe)
     if keys is None:
         learners = {a: _agent(cfg, i) for i, a in enumerate(agents)}
         evaluator = Evaluator(cfg, agents, int(cfg.train.eval_runs))
@@ -315,6 +359,8 @@ def trial_rates(
             1e3 * (time.perf_counter() - start) / max(sum(r["steps"] for r in rows), 1)
         )
         evaluator.close()
+        if probe:
+            probe()
     return rates
 
 
@@ -322,18 +368,66 @@ def trial_rates_and_peaks(
     overrides: list[str], steps: int, teams: list[list[str]], precision: str, device: str
 ) -> tuple[dict[str, float], dict[str, float]]:
     """`trial_rates` on one thread, and the matmul peak of the dtypes the trial floor
-    needs (fp32, and bf16 where the trial runs in it), each the mean of one measurement
-    just before and one just after the short trials. A VM's speed drifts by 30 % and more
-    within minutes, so a floor from a peak measured minutes earlier mixes that drift into
-    the floor ratio; this peak shares the trials' minutes. Top-level: worker processes run
-    it."""
+    needs (fp32, and bf16 where the trial runs in it) sampled between the trials' stretches
+    (`PeakProbe`). Top-level: worker processes run it."""
     torch.set_num_threads(1)
     sync = torch.cuda.synchronize if device.startswith("cuda") else None
     dtypes = {"fp32": torch.float32} | ({"bf16": torch.bfloat16} if precision == "bf16" else {})
-    before = {k: matmul_peak(t, device, sync) for k, t in dtypes.items()}
-    rates = trial_rates(overrides, steps, 1, teams)
-    after = {k: matmul_peak(t, device, sync) for k, t in dtypes.items()}
-    return rates, {k: (before[k] + after[k]) / 2 for k in dtypes}
+    probe = PeakProbe(dtypes, device, sync)
+    probe()
+    rates = trial_rates(overrides, steps, 1, teams, probe=probe)
+    return rates, probe.peaks()
+
+
+def update_in_loop(overrides: list[str], rounds: int = 12, steps: int = 10) -> dict[str, Any]:
+    """One robot's update inside the three-robot training loop against the same learners'
+    updates alone, in alternating rounds of `steps` steps (each update timed directly): what
+    the loop around an update (acting, the environment, the other learners) costs it, with
+    the VM's drift shared by both."""
+    torch.set_num_threads(1)
+    cfg = compose(overrides)
+    present = list(cfg.robots.agents)
+    env = MultiRobotEnv(cfg, mode="train", agents=present)
+    obs, _ = env.reset(seed=0)
+    learners = [_agent(cfg, i) for i in range(len(present))]
+    for learner in learners:
+        learner.learn_steps = int(cfg.agent.warmup)
+    group = together(cfg, learners)
+    sync = torch.cuda.synchronize if str(cfg.device).startswith("cuda") else None
+
+    def timed_update() -> float:
+        if sync:
+            sync()
+        start = time.perf_counter()
+        update_all(learners, group)
+        if sync:
+            sync()
+        return time.perf_counter() - start
+
+    in_loop, alone = [], []
+    for r in range(rounds + 1):  # round 0 warms both up
+        seconds = 0.0
+        for _ in range(steps):
+            actions = {a: learners[i].act(obs[a], Mode.LEARNING) for i, a in enumerate(present)}
+            nxt, rewards, _, _, infos = env.step(actions)
+            for i, a in enumerate(present):
+                hit = infos[a]["collision"] is not None
+                learners[i].remember(obs[a][0], actions[a], rewards[a], hit, hit)
+            seconds += timed_update()
+            obs = nxt
+        by_itself = sum(timed_update() for _ in range(steps))
+        if r:
+            in_loop.append(1e3 * seconds / (steps * len(learners)))  # ms per robot's update
+            alone.append(1e3 * by_itself / (steps * len(learners)))
+    env.close()
+    ratios = [a / b for a, b in zip(in_loop, alone, strict=True)]
+    return {
+        "in_loop_ms": float(np.median(in_loop)),
+        "alone_ms": float(np.median(alone)),
+        "ratio": float(np.median(ratios)),
+        "ratio_range": [min(ratios), max(ratios)],
+        "rounds": rounds,
+    }
 
 
 # what a user types and expects at once: help, a refusal, the store's listing
@@ -387,17 +481,20 @@ def _camera(cfg: Any) -> dict[str, float]:
     }
 
 
-def _steps_per_s(cfg: Any, present: list[str], learn: bool, steps: int) -> float:
+def _steps_per_s(
+    cfg: Any, present: list[str], learn: bool, steps: int, probe: PeakProbe | None = None
+) -> float:
     """A stage's loop as the trial runs it: act, step, remember, update (together where
-    `agent.update_together` says so)."""
+    `agent.update_together` says so); `probe` runs every `probe.every` steps, untimed."""
     env = MultiRobotEnv(cfg, mode="train", agents=present)
     obs, _ = env.reset(seed=0)
     learners = [_agent(cfg, i) for i in range(len(present))]
     for learner in learners:
         learner.learn_steps = int(cfg.agent.warmup)  # past the warm-up: ε-greedy and updates
     group = together(cfg, learners)
+    paused = 0.0
     start = time.perf_counter()
-    for _ in range(steps):
+    for k in range(steps):
         actions = {a: learners[i].act(obs[a], Mode.LEARNING) for i, a in enumerate(present)}
         nxt, rewards, _, _, infos = env.step(actions)
         if learn:
@@ -406,5 +503,10 @@ def _steps_per_s(cfg: Any, present: list[str], learn: bool, steps: int) -> float
                 learners[i].remember(obs[a][0], actions[a], rewards[a], hit, hit)
             update_all(learners, group)
         obs = nxt
+        if probe and (k + 1) % probe.every == 0:
+            pause = time.perf_counter()
+            probe()
+            paused += time.perf_counter() - pause
+    seconds = time.perf_counter() - start - paused
     env.close()
-    return steps / (time.perf_counter() - start)
+    return steps / seconds

@@ -54,6 +54,14 @@ def table(results: dict[str, Any]) -> str:
     for name, rate in alone.items():
         unit = "ms per test-run step" if name.startswith("eval") else "steps/s"
         lines.append(f"  {name:22s} {rate:8.2f} / {busy[name]:8.2f} {unit}")
+    loop = results.get("update_in_loop")
+    if loop:
+        low, high = loop["ratio_range"]
+        lines.append(
+            f"one robot's update in the training loop / alone, {loop['rounds']} alternating "
+            f"rounds: {loop['in_loop_ms']:.1f} / {loop['alone_ms']:.1f} ms (median ×"
+            f"{loop['ratio']:.2f}; ×{low:.2f}–{high:.2f} from round to round)"
+        )
     launch = results["launch"]
     lines.append(
         "three-robot training steps/s of the whole machine: "
@@ -81,7 +89,7 @@ def table(results: dict[str, Any]) -> str:
         if then:
             peak = results["matmul_peak_during_trials"]["fp32"]
             lines.append(
-                f"  at the fp32 peak measured during the short trials ({peak:.0f} GFLOP/s): "
+                f"  at the fp32 peak sampled during the short trials ({peak:.0f} GFLOP/s): "
                 f"floor_ratio {then:.2f}"
             )
         needed = results.get("floor_ratio_needed_work", {}).get(name)
