@@ -40,6 +40,17 @@ class DQNAgent:
         device: str = "cpu",
     ) -> None:
         self.cfg, self.n_actions, self.rng = cfg, n_actions, rng
+        # the values read at every step, as plain numbers: an OmegaConf lookup costs
+        # ≈ 10 µs, and acting read five of them per robot and step (≈ 10 % of a step
+        # without updates, in a profile)
+        self.warmup, self.batch_size = int(cfg.warmup), int(cfg.batch_size)
+        self.gamma, self.target_update = float(cfg.gamma), int(cfg.target_update)
+        eps = cfg.epsilon
+        self.eps_start, self.eps_end, self.eps_steps = (
+            float(eps.start),
+            float(eps.end),
+            float(eps.steps),
+        )
         self.device = torch.device(device)
         # bf16 (agent.precision=bf16, or auto on a CPU with native bf16): the update's forward
         # and backward of the online network in bf16; acting and TD targets stay fp32 (bf16
@@ -71,9 +82,8 @@ class DQNAgent:
     def epsilon(self) -> float:
         """§4.1: linear from `start` to `end` over `steps` of this robot's learning (since
         `restart_epsilon`, where a curriculum stage restarts it)."""
-        eps = self.cfg.epsilon
-        frac = min(1.0, (self.learn_steps - self.epsilon_from) / eps.steps)
-        return float(eps.start + (eps.end - eps.start) * frac)
+        frac = min(1.0, (self.learn_steps - self.epsilon_from) / self.eps_steps)
+        return self.eps_start + (self.eps_end - self.eps_start) * frac
 
     def restart_epsilon(self) -> None:
         """Start the ε schedule again from `start` (a reading of §4.2's "restarts learning")."""
@@ -81,7 +91,7 @@ class DQNAgent:
 
     @property
     def warming_up(self) -> bool:
-        return self.learn_steps < self.cfg.warmup
+        return self.learn_steps < self.warmup
 
     def act(self, obs: np.ndarray, mode: Mode) -> int:
         """One action for one observation (2, H, W) uint8."""
@@ -123,16 +133,16 @@ class DQNAgent:
     @property
     def update_due(self) -> bool:
         """Past the warm-up, every learning step updates once."""
-        return self.learn_steps > self.cfg.warmup
+        return self.learn_steps > self.warmup
 
     def update(self) -> float:
         """One minibatch step on the Huber loss of eq. 2–3; refresh the target every C."""
-        batch = self.replay.sample(int(self.cfg.batch_size), self.rng)
+        batch = self.replay.sample(self.batch_size, self.rng)
         obs, actions, rewards, next_obs, dones = (t.to(self.device) for t in batch)
         q = self.q(obs, bf16=self.bf16).gather(1, actions[:, None]).squeeze(1)  # (B,) float32
         with torch.no_grad():
             best = self.target(next_obs).max(dim=1).values
-            y = rewards + self.cfg.gamma * (1.0 - dones) * best
+            y = rewards + self.gamma * (1.0 - dones) * best
         loss = F.smooth_l1_loss(q, y)  # eq. 3: ½δ² for |δ| < 1, |δ| − ½ otherwise
         self.optimizer.zero_grad(set_to_none=True)
         loss.backward()
@@ -143,7 +153,7 @@ class DQNAgent:
     def count_update(self) -> None:
         """One more update; refresh the target network every C (eq. 2)."""
         self.updates += 1
-        if self.updates % self.cfg.target_update == 0:
+        if self.updates % self.target_update == 0:
             self.target.load_state_dict(self.q.state_dict())
 
     # --- checkpoints ---------------------------------------------------------------------

@@ -65,9 +65,9 @@ class LearnerGroup:
                 self.state[key].append(_stack_and_share([s[key] for s in states]))
         group = first.optimizer.param_groups[0]
         self.hyper = {k: float(group[k]) for k in ("lr", "alpha", "momentum", "eps")}
-        self.gamma = float(first.cfg.gamma)
+        self.gamma = first.gamma
         self.bf16 = first.bf16
-        self.batch_size = int(first.cfg.batch_size)
+        self.batch_size = first.batch_size
 
     def _q(self, params: dict[str, Tensor], obs: Tensor, bf16: bool = False) -> Tensor:
         return functional_call(self.base, params, (obs,), {"bf16": bf16})

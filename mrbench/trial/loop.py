@@ -178,6 +178,9 @@ def _run_stage(trial: Trial, hook: Hook, resume: dict[str, Any] | None) -> None:
         trial.starts = dict(resume["starts"])
     window = Window(stage.present)
     group = together(cfg, [learners[a] for a in stage.learning])
+    # read once: an OmegaConf lookup costs ≈ 10 µs, and the loop needs these at every step
+    every_window, warmup = int(cfg.train.window), int(cfg.agent.warmup)
+    eval_every = int(cfg.train.eval_every)
     hook.on_stage(trial)
     try:
         while trial.stage_step < stage.steps:
@@ -204,11 +207,11 @@ def _run_stage(trial: Trial, hook: Hook, resume: dict[str, Any] | None) -> None:
             hook.on_step(trial, actions, infos)
 
             # METRICS: the training window (Fig. 6) and the evaluation (§4.1, Fig. 9)
-            window_done = trial.env_step % cfg.train.window == 0
+            window_done = trial.env_step % every_window == 0
             if window_done:
                 _close_window(trial, window, hook)
                 window = Window(stage.present)
-            if trial.env_step >= cfg.agent.warmup and trial.env_step % cfg.train.eval_every == 0:
+            if trial.env_step >= warmup and trial.env_step % eval_every == 0:
                 _evaluate(trial, evaluator, hook)
             if window_done:
                 hook.on_checkpoint(trial)
