@@ -387,12 +387,7 @@ def update_in_loop(overrides: list[str], rounds: int = 12, steps: int = 10) -> d
     torch.set_num_threads(1)
     cfg = compose(overrides)
     present = list(cfg.robots.agents)
-    env = MultiRobotEnv(cfg, mode="train", agents=present)
-    obs, _ = env.reset(seed=0)
-    learners = [_agent(cfg, i) for i in range(len(present))]
-    for learner in learners:
-        learner.learn_steps = int(cfg.agent.warmup)
-    group = together(cfg, learners)
+    env, obs, learners, group = _stage(cfg, present)
     sync = torch.cuda.synchronize if str(cfg.device).startswith("cuda") else None
 
     def timed_update() -> float:
@@ -408,13 +403,8 @@ def update_in_loop(overrides: list[str], rounds: int = 12, steps: int = 10) -> d
     for r in range(rounds + 1):  # round 0 warms both up
         seconds = 0.0
         for _ in range(steps):
-            actions = {a: learners[i].act(obs[a], Mode.LEARNING) for i, a in enumerate(present)}
-            nxt, rewards, _, _, infos = env.step(actions)
-            for i, a in enumerate(present):
-                hit = infos[a]["collision"] is not None
-                learners[i].remember(obs[a][0], actions[a], rewards[a], hit, hit)
+            obs = _act_and_step(env, learners, present, obs, learn=True)
             seconds += timed_update()
-            obs = nxt
         by_itself = sum(timed_update() for _ in range(steps))
         if r:
             in_loop.append(1e3 * seconds / (steps * len(learners)))  # ms per robot's update
@@ -481,28 +471,49 @@ def _camera(cfg: Any) -> dict[str, float]:
     }
 
 
+def _stage(
+    cfg: Any, present: list[str]
+) -> tuple[MultiRobotEnv, dict[str, np.ndarray], list[DQNAgent], LearnerGroup | None]:
+    """A fresh stage of the robots `present`: its world, first observations, and learners
+    past the warm-up (ε-greedy, updating), grouped where `agent.update_together` says so."""
+    env = MultiRobotEnv(cfg, mode="train", agents=present)
+    obs, _ = env.reset(seed=0)
+    learners = [_agent(cfg, i) for i in range(len(present))]
+    for learner in learners:
+        learner.learn_steps = int(cfg.agent.warmup)
+    return env, obs, learners, together(cfg, learners)
+
+
+def _act_and_step(
+    env: MultiRobotEnv,
+    learners: list[DQNAgent],
+    present: list[str],
+    obs: dict[str, np.ndarray],
+    learn: bool,
+) -> dict[str, np.ndarray]:
+    """A training step as the trial takes it, up to the update: act, step the world, and
+    (`learn`) store each robot's transition. Returns the next observations."""
+    actions = {a: learners[i].act(obs[a], Mode.LEARNING) for i, a in enumerate(present)}
+    nxt, rewards, _, _, infos = env.step(actions)
+    if learn:
+        for i, a in enumerate(present):
+            hit = infos[a]["collision"] is not None
+            learners[i].remember(obs[a][0], actions[a], rewards[a], hit, hit)
+    return nxt
+
+
 def _steps_per_s(
     cfg: Any, present: list[str], learn: bool, steps: int, probe: PeakProbe | None = None
 ) -> float:
     """A stage's loop as the trial runs it: act, step, remember, update (together where
     `agent.update_together` says so); `probe` runs every `probe.every` steps, untimed."""
-    env = MultiRobotEnv(cfg, mode="train", agents=present)
-    obs, _ = env.reset(seed=0)
-    learners = [_agent(cfg, i) for i in range(len(present))]
-    for learner in learners:
-        learner.learn_steps = int(cfg.agent.warmup)  # past the warm-up: ε-greedy and updates
-    group = together(cfg, learners)
+    env, obs, learners, group = _stage(cfg, present)
     paused = 0.0
     start = time.perf_counter()
     for k in range(steps):
-        actions = {a: learners[i].act(obs[a], Mode.LEARNING) for i, a in enumerate(present)}
-        nxt, rewards, _, _, infos = env.step(actions)
+        obs = _act_and_step(env, learners, present, obs, learn)
         if learn:
-            for i, a in enumerate(present):
-                hit = infos[a]["collision"] is not None
-                learners[i].remember(obs[a][0], actions[a], rewards[a], hit, hit)
             update_all(learners, group)
-        obs = nxt
         if probe and (k + 1) % probe.every == 0:
             pause = time.perf_counter()
             probe()
