@@ -55,7 +55,9 @@ def test_bench_writes_every_key(tmp_path: Path) -> None:
     assert set(results["camera"]) == {"pybullet", "raycast"}
     # batch 32: fwd + bwd + target; on 25 × 45 of the 27 × 48 image (test_bench_flops_by_hand)
     assert results["update_gflop_whole_image"] == pytest.approx(1.312, abs=0.01)
-    assert results["update_gflop"] == pytest.approx(0.941, abs=0.01)
+    # 0.941 GFLOP of convolutions (test_the_updates_convolutions_are_timed_at_their_shapes)
+    # and 0.013 of the head (192 → 256 → 5: forward and both gradients online, the target's forward)
+    assert results["update_gflop"] == pytest.approx(0.953, abs=0.003)
     assert "projected_full_experiment_s" in proc.stdout
 
 
