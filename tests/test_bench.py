@@ -270,3 +270,28 @@ def test_the_update_in_the_loop_is_timed_beside_the_update_alone() -> None:
     assert got["rounds"] == 2 and got["in_loop_ms"] > 0 and got["alone_ms"] > 0
     low, high = got["ratio_range"]
     assert low <= got["ratio"] <= high
+
+
+def test_the_update_in_the_loop_is_counted_per_robot_and_round(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    from types import SimpleNamespace
+
+    from mrbench.bench import measure
+
+    clock = [0.0]
+    seen: list[int] = []
+
+    def update_all(learners: list[Any], group: Any) -> None:
+        # an update right after a step (learn_steps moved) costs 6 ms for the three
+        # robots, one alone 3 ms: 2 and 1 ms per robot's update
+        steps = learners[0].learn_steps
+        clock[0] += 0.006 if not seen or steps != seen[-1] else 0.003
+        seen.append(steps)
+
+    monkeypatch.setattr(measure, "time", SimpleNamespace(perf_counter=lambda: clock[0]))
+    monkeypatch.setattr(measure, "update_all", update_all)
+    got = measure.update_in_loop(["agent.replay_capacity=1000", "agent.precision=fp32"], 3, 2)
+    assert got["in_loop_ms"] == pytest.approx(2.0) and got["alone_ms"] == pytest.approx(1.0)
+    assert got["ratio"] == pytest.approx(2.0) and got["rounds"] == 3
+    assert len(seen) == (3 + 1) * 2 * 2  # a warm-up round, then 3, of 2 steps and 2 alone

@@ -89,9 +89,26 @@ def matmul_peak(
     dtype: torch.dtype, device: str = "cpu", sync: Callable[[], Any] | None = None
 ) -> float:
     """GFLOP/s of an n×n matmul on the device (n = 1024 on a CPU thread, 8192 on a GPU)."""
+    a, b = _operands(dtype, device)
+    return _flop(a) / _time(lambda: a @ b, 5, sync=sync) / 1e9
+
+
+def _operands(dtype: torch.dtype, device: str) -> tuple[torch.Tensor, torch.Tensor]:
+    """The peak's two n×n matrices: n = 1024 on a CPU thread, 8192 on a GPU."""
     n = 1024 if device == "cpu" else 8192
-    a, b = (torch.randn(n, n, dtype=dtype, device=device) for _ in range(2))
-    return 2 * n**3 / _time(lambda: a @ b, 5, sync=sync) / 1e9
+    return torch.randn(n, n, dtype=dtype, device=device), torch.randn(
+        n, n, dtype=dtype, device=device
+    )
+
+
+def _flop(a: torch.Tensor) -> int:
+    """FLOPs of the square matmul a @ a."""
+    return 2 * a.shape[0] ** 3
+
+
+def _sync_of(device: str) -> Callable[[], Any] | None:
+    """What waits for the device's queue before and after a timing (None on a CPU)."""
+    return torch.cuda.synchronize if device.startswith("cuda") else None
 
 
 class PeakProbe:
@@ -108,12 +125,7 @@ class PeakProbe:
         every: int = 25,
     ) -> None:
         self.every = every  # trial steps between samples
-        n = 1024 if device == "cpu" else 8192
-        self.flop = 2 * n**3
-        self.operands = {
-            k: [torch.randn(n, n, dtype=t, device=device) for _ in range(2)]
-            for k, t in dtypes.items()
-        }
+        self.operands = {k: _operands(t, device) for k, t in dtypes.items()}
         self.sync = sync
         self.samples: dict[str, list[float]] = {k: [] for k in dtypes}  # GFLOP/s
 
@@ -122,7 +134,7 @@ class PeakProbe:
         the operands back into cache after the trial's steps)."""
         for name, (a, b) in self.operands.items():
             seconds = _time(lambda a=a, b=b: a @ b, 1, 0, self.sync, rounds=3)
-            self.samples[name].append(self.flop / seconds / 1e9)
+            self.samples[name].append(_flop(a) / seconds / 1e9)
 
     def peaks(self) -> dict[str, float]:
         """Each dtype's harmonic mean of its samples: the floor's time at each moment is
@@ -211,7 +223,7 @@ def bench(
     torch.set_num_threads(int(full.threads))
     keep_freed_memory()  # as every trial does (trial.setup)
     device = str(full.device)
-    sync = torch.cuda.synchronize if device.startswith("cuda") else None
+    sync = _sync_of(device)
     cores = os.cpu_count() or 1
     results: dict[str, Any] = {
         "cores": cores,
@@ -371,7 +383,7 @@ def trial_rates_and_peaks(
     needs (fp32, and bf16 where the trial runs in it) sampled between the trials' stretches
     (`PeakProbe`). Top-level: worker processes run it."""
     torch.set_num_threads(1)
-    sync = torch.cuda.synchronize if device.startswith("cuda") else None
+    sync = _sync_of(device)
     dtypes = {"fp32": torch.float32} | ({"bf16": torch.bfloat16} if precision == "bf16" else {})
     probe = PeakProbe(dtypes, device, sync)
     probe()
@@ -383,21 +395,14 @@ def update_in_loop(overrides: list[str], rounds: int = 12, steps: int = 10) -> d
     """One robot's update inside the three-robot training loop against the same learners'
     updates alone, in alternating rounds of `steps` steps (each update timed directly): what
     the loop around an update (acting, the environment, the other learners) costs it, with
-    the VM's drift shared by both."""
-    torch.set_num_threads(1)
+    the VM's drift shared by both. On the torch threads the caller set (a trial's)."""
     cfg = compose(overrides)
     present = list(cfg.robots.agents)
     env, obs, learners, group = _stage(cfg, present)
-    sync = torch.cuda.synchronize if str(cfg.device).startswith("cuda") else None
+    sync = _sync_of(str(cfg.device))
 
     def timed_update() -> float:
-        if sync:
-            sync()
-        start = time.perf_counter()
-        update_all(learners, group)
-        if sync:
-            sync()
-        return time.perf_counter() - start
+        return _round(lambda: update_all(learners, group), 1, sync)
 
     in_loop, alone = [], []
     for r in range(rounds + 1):  # round 0 warms both up

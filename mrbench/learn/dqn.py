@@ -39,7 +39,7 @@ class DQNAgent:
         rng: np.random.Generator,
         device: str = "cpu",
     ) -> None:
-        self.cfg, self.n_actions, self.rng = cfg, n_actions, rng
+        self.n_actions, self.rng = n_actions, rng
         # the values read at every step, as plain numbers: an OmegaConf lookup costs
         # ≈ 10 µs, and acting read five of them per robot and step (≈ 10 % of a step
         # without updates, in a profile)
