@@ -18,6 +18,7 @@ import torch
 from omegaconf import DictConfig, OmegaConf
 
 from mrbench.env.multi_robot import MultiRobotEnv
+from mrbench.learn.determinism import use_deterministic_algorithms
 from mrbench.learn.dqn import DQNAgent, Mode
 from mrbench.learn.group import LearnerGroup, update_all
 from mrbench.learn.heap import keep_freed_memory
@@ -113,7 +114,7 @@ def setup(cfg: DictConfig) -> Trial:
     """SEEDING and construction: every generator of the trial comes from cfg.seed, here."""
     agents = list(cfg.robots.agents)
     torch.manual_seed(cfg.seed)
-    torch.use_deterministic_algorithms(True)
+    use_deterministic_algorithms()  # without loading torch's compiler (learn/determinism.py)
     torch.set_num_threads(int(cfg.threads))
     keep_freed_memory()  # the update's buffers stay mapped: 18–27 % faster updates (learn/heap.py)
     env_seed, *agent_seeds = np.random.SeedSequence(cfg.seed).spawn(1 + len(agents))

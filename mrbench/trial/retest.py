@@ -70,6 +70,7 @@ def retest(folder: Path, overrides: list[str], evaluations: int) -> pd.DataFrame
     each) under `overrides`: one row per test run, as in eval.csv."""
     import torch
 
+    from mrbench.learn.determinism import use_deterministic_algorithms
     from mrbench.learn.dqn import DQNAgent
     from mrbench.trial.evaluate import Evaluator
 
@@ -77,7 +78,7 @@ def retest(folder: Path, overrides: list[str], evaluations: int) -> pd.DataFrame
         raise ConfigError(f"--evals={evaluations} is not allowed: >= 1")
     cfg = retest_config(folder, overrides)
     torch.set_num_threads(int(cfg.threads))
-    torch.use_deterministic_algorithms(True)
+    use_deterministic_algorithms()
     networks = torch.load(folder / "checkpoints" / "final.pt", weights_only=True)
     agents = list(cfg.robots.agents)
     learners = {}
