@@ -6,6 +6,8 @@ Every bad value is refused here, before a world is built or anything is written,
 
 from __future__ import annotations
 
+import copy
+import functools
 import math
 import os
 from dataclasses import dataclass, field
@@ -238,14 +240,33 @@ def _check_group_choices(overrides: list[str]) -> None:
 def compose(overrides: list[str] | None = None, hydra: bool = False) -> DictConfig:
     """Compose `conf/config.yaml` with Hydra's compose API, then validate it.
 
-    `hydra=True` keeps Hydra's own node (launcher, sweeper, mode) in the result.
+    `hydra=True` keeps Hydra's own node (launcher, sweeper, mode) in the result. Hydra reads
+    and merges every YAML file at each call (≈ 0.17 s, most of a unit test's time), so
+    each process keeps its last `COMPOSED` results without Hydra's node and hands out
+    copies (≈ 5 ms); `conf/` is package data and does not change while a process runs.
+    Hydra's node holds the working directory, so those are composed each time.
     """
     overrides = list(overrides or [])
-    _check_group_choices(overrides)
+    if hydra:
+        return _compose(tuple(overrides), hydra=True)
+    return copy.deepcopy(_composed(tuple(overrides)))
+
+
+COMPOSED: Final[int] = 128  # configs a process keeps composed
+
+
+@functools.lru_cache(maxsize=COMPOSED)
+def _composed(overrides: tuple[str, ...]) -> DictConfig:
+    """The validated config of `overrides`, kept (ConfigErrors are not)."""
+    return _compose(overrides, hydra=False)
+
+
+def _compose(overrides: tuple[str, ...], hydra: bool) -> DictConfig:
+    _check_group_choices(list(overrides))
     try:
         with initialize_config_dir(config_dir=str(CONF_DIR), version_base=None):
             cfg = hydra_compose(
-                config_name="config", overrides=overrides, return_hydra_config=hydra
+                config_name="config", overrides=list(overrides), return_hydra_config=hydra
             )
     except (HydraException, OmegaConfBaseException) as err:
         raise ConfigError(_first_line(err)) from None

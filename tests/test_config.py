@@ -66,3 +66,12 @@ def test_corridor_limit_is_two_diameters() -> None:
     compose(["arena.island_width=1.12"])  # corridor exactly 0.44 m: allowed
     with pytest.raises(ConfigError, match="island_width"):
         compose(["arena.island_width=1.13"])
+
+
+def test_a_composed_config_is_a_fresh_copy_each_time() -> None:
+    """compose keeps what it composed: a caller changing its copy changes no later one."""
+    first = compose(["agent.batch_size=4"])
+    first.agent.batch_size = 7
+    again = compose(["agent.batch_size=4"])
+    assert again.agent.batch_size == 4 and again is not first
+    assert compose(["agent.batch_size=4"]) == again
