@@ -285,8 +285,8 @@ def bench(
     """Measure update, acting, evaluation, camera, short trials; project the paper's cost."""
     import json
 
-    from mrbench.bench import bench as run_bench
-    from mrbench.bench import table
+    from mrbench.bench.measure import bench as run_bench
+    from mrbench.bench.table import table
 
     try:
         results = run_bench(steps, overrides or [], archive)

@@ -185,6 +185,7 @@ class RunCfg:
     fresh: bool = MISSING
     progress_every: float = MISSING
     record_every: int = MISSING
+    peak_every: int = MISSING
 
 
 SCHEMAS: Final[dict[str, type]] = {
@@ -487,6 +488,7 @@ def _check_run(run: Any, window: int) -> None:
         f"a positive multiple of train.window={window}",
     )
     _require(run.record_every >= 0, "run.record_every", run.record_every, ">= 0 (0: no recording)")
+    _require(run.peak_every >= 0, "run.peak_every", run.peak_every, ">= 0 (0: no samples)")
     _require(
         "/" not in run.experiment and run.experiment not in ("", ".", ".."),
         "run.experiment",

@@ -14,6 +14,7 @@ from typing import Any
 import pandas as pd
 from omegaconf import DictConfig
 
+from mrbench.bench.peak import PeakProbe, peak_dtypes
 from mrbench.config import ConfigError
 from mrbench.machine import choose_precision, cpu_info
 from mrbench.store.progress import Progress
@@ -34,9 +35,15 @@ class StoreHook(trial_lib.Hook):
     """Checkpoints, tables and the recording into the trial folder; progress on the terminal."""
 
     def __init__(
-        self, folder: TrialFolder, cfg: DictConfig, progress: Progress, recorder: Recorder | None
+        self,
+        folder: TrialFolder,
+        cfg: DictConfig,
+        progress: Progress,
+        recorder: Recorder | None,
+        probe: PeakProbe | None = None,
     ) -> None:
         self.folder, self.cfg, self.progress, self.recorder = folder, cfg, progress, recorder
+        self.probe = probe
 
     def on_stage(self, trial: trial_lib.Trial) -> None:
         if self.recorder is not None and trial.stage_step == 0:  # not again on a resume
@@ -46,6 +53,8 @@ class StoreHook(trial_lib.Hook):
 
     def on_step(self, trial: trial_lib.Trial, actions: dict, infos: dict) -> None:
         self.progress.update(trial.env_step)
+        if self.probe is not None and trial.env_step % self.probe.every == 0:
+            self.probe()
         if self.recorder is not None:
             self.recorder.on_step(trial.env_step, list(trial.stage.present), trial.obs, infos)
 
@@ -67,9 +76,34 @@ class StoreHook(trial_lib.Hook):
             self.recorder.close()  # the part up to here is on disk before the checkpoint is
         self.folder.save_checkpoint(trial.state_dict(), trial.env_step)
         self.folder.write_tables(trial.train_rows, trial.eval_rows)
-        self.folder.write_meta(steps_done=trial.env_step)
+        self.folder.write_meta(steps_done=trial.env_step, **self.peaks())
         if self.recorder is not None:
             self.recorder.start(trial.env_step)
+
+    def peaks(self) -> dict[str, Any]:
+        """meta.json's record of the matmul peak sampled during the trial (`run.peak_every`):
+        the floor at the speed the machine had while this trial ran."""
+        if self.probe is None:
+            return {}
+        return {
+            "peak_gflops": self.probe.peaks(),
+            "peak_samples": self.probe.samples,
+            "peak_probe_s": self.probe.seconds,
+            "peak_threads": int(self.cfg.threads),
+        }
+
+
+def _probe(cfg: DictConfig, meta: dict[str, Any], precision: str) -> PeakProbe | None:
+    """The trial's peak sampler, carrying on a resumed trial's earlier samples."""
+    every = int(cfg.run.peak_every)
+    if not every:
+        return None
+    probe = PeakProbe(peak_dtypes(precision), str(cfg.device), every)
+    for name, before in (meta.get("peak_samples") or {}).items():
+        if name in probe.samples:
+            probe.samples[name] = [float(x) for x in before]
+    probe.seconds = float(meta.get("peak_probe_s") or 0.0)
+    return probe
 
 
 def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
@@ -91,6 +125,9 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
             total = trial_lib.total_steps(cfg)
             folder.start_meta(cfg, total)
             name = folder.path.relative_to(cfg.run.dir).as_posix()
+            precision, reason = choose_precision(
+                str(cfg.agent.precision), str(cfg.device), cpu_info()
+            )
             progress = Progress(
                 name,
                 total,
@@ -98,16 +135,15 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
                 (state or {}).get("env_step", 0),
                 trial_lib.update_schedule(cfg),
                 trial_lib.evaluation_steps(cfg),
-                "precision {} ({})".format(
-                    *choose_precision(str(cfg.agent.precision), str(cfg.device), cpu_info())
-                ),
+                f"precision {precision} ({reason})",
             )
             recorder = None
             if cfg.run.record_every:
                 trial_id = str(uuid.uuid5(uuid.NAMESPACE_URL, f"mrbench/{name}"))  # same on resume
                 recorder = Recorder(folder.path, cfg, trial_id)
                 recorder.start((state or {}).get("env_step", 0))
-            hook = StoreHook(folder, cfg, progress, recorder)
+            probe = _probe(cfg, folder.meta() if state else {}, precision)
+            hook = StoreHook(folder, cfg, progress, recorder, probe)
             main_thread = threading.current_thread() is threading.main_thread()
             previous = signal.signal(signal.SIGTERM, _interrupt) if main_thread else None
             try:
@@ -128,7 +164,7 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
             folder.finish(outcome.learners)
             if recorder is not None:
                 recorder.finish()
-            folder.write_meta(status="complete", ended=now(), steps_done=total)
+            folder.write_meta(status="complete", ended=now(), steps_done=total, **hook.peaks())
             return _summary(
                 folder, result | {"status": "complete", "wall_s": time.monotonic() - started}
             )

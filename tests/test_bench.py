@@ -23,6 +23,7 @@ KEYS = {
     "peak_rss_mb",
     "cli_s",
     "measured_floor_ratio",
+    "measured_floor_ratio_own_peak",
     "test_run_steps",
     "projected_full_experiment_s",
     "trial_updates",
@@ -121,7 +122,9 @@ def test_the_projection_takes_the_archives_test_runs_and_times_by_hand(tmp_path:
     none = compose(["+experiment=curriculum", "curriculum=none"])
     hour = {"started": "2026-12-16T22:00:00+00:00", "ended": "2026-12-16T23:00:00+00:00"}
     here = {"cpu": cpu_info(), **hour}
-    _archived_trial(tmp_path, none, 0, [100, 300], **here)  # test runs of 200 steps
+    # test runs of 200 steps; the peak it sampled while it ran (run.peak_every), 36 s of it
+    sampled = {"peak_gflops": {"fp32": 20.0}, "peak_probe_s": 36.0}
+    _archived_trial(tmp_path, none, 0, [100, 300], **here, **sampled)
     _archived_trial(tmp_path, none, 1, [200], **here, resumed="2026-12-16T22:30:00+00:00")
     _archived_trial(tmp_path, none, 2, [200], **hour, cpu={"model": "elsewhere"})
     other = compose(["+experiment=curriculum", "curriculum=none", "arena.outer_width=2.5"])
@@ -145,6 +148,8 @@ def test_the_projection_takes_the_archives_test_runs_and_times_by_hand(tmp_path:
     assert out["floor_ratio_needed_work"]["none"] == pytest.approx(6_240 / (floor / 2))
     assert out["measured_trial_s"]["none"] == [3600.0]  # seed 0 only: one go, this CPU
     assert out["measured_floor_ratio"]["none"] == pytest.approx(3600 / floor)
+    # against the peak of its own minutes, half the bench's: the floor twice as long
+    assert out["measured_floor_ratio_own_peak"]["none"] == [pytest.approx(3564 / (2 * floor))]
     assert out["floor_ratio_same_minutes"] == {}  # no peak measured beside the trials
     # the VM at half speed while the short trials ran: the floor then was twice as long
     then = project(results | {"matmul_peak_during_trials": {"fp32": 20.0}}, 2, [none], tmp_path)
@@ -202,7 +207,7 @@ def test_the_peak_beside_the_short_trials_is_sampled_between_their_steps(
     made: list[Any] = []
 
     class Probe:
-        def __init__(self, dtypes: dict[str, Any], device: str, sync: Any) -> None:
+        def __init__(self, dtypes: dict[str, Any], device: str) -> None:
             self.dtypes, self.calls = dtypes, 0
             made.append(self)
 
@@ -227,7 +232,7 @@ def test_the_peak_beside_the_short_trials_is_sampled_between_their_steps(
 def test_the_peak_probe_takes_the_harmonic_mean_of_its_samples() -> None:
     import torch
 
-    from mrbench.bench.measure import PeakProbe
+    from mrbench.bench.peak import PeakProbe
 
     probe = PeakProbe({"fp32": torch.float32})
     probe()

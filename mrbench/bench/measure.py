@@ -21,6 +21,7 @@ import numpy as np
 import torch
 from torch.utils.flop_counter import FlopCounterMode
 
+from mrbench.bench.peak import PeakProbe, flop, operands, peak_dtypes, sync_of
 from mrbench.bench.project import casts, paper_jobs, project
 from mrbench.config import CAMERA_BACKENDS, compose
 from mrbench.env.multi_robot import MultiRobotEnv
@@ -89,57 +90,8 @@ def matmul_peak(
     dtype: torch.dtype, device: str = "cpu", sync: Callable[[], Any] | None = None
 ) -> float:
     """GFLOP/s of an n×n matmul on the device (n = 1024 on a CPU thread, 8192 on a GPU)."""
-    a, b = _operands(dtype, device)
-    return _flop(a) / _time(lambda: a @ b, 5, sync=sync) / 1e9
-
-
-def _operands(dtype: torch.dtype, device: str) -> tuple[torch.Tensor, torch.Tensor]:
-    """The peak's two n×n matrices: n = 1024 on a CPU thread, 8192 on a GPU."""
-    n = 1024 if device == "cpu" else 8192
-    return torch.randn(n, n, dtype=dtype, device=device), torch.randn(
-        n, n, dtype=dtype, device=device
-    )
-
-
-def _flop(a: torch.Tensor) -> int:
-    """FLOPs of the square matmul a @ a."""
-    return 2 * a.shape[0] ** 3
-
-
-def _sync_of(device: str) -> Callable[[], Any] | None:
-    """What waits for the device's queue before and after a timing (None on a CPU)."""
-    return torch.cuda.synchronize if device.startswith("cuda") else None
-
-
-class PeakProbe:
-    """The matmul peak sampled between stretches of a short trial, so the floor is taken
-    at the speed the machine had in the trial's own seconds. A VM's speed drifts by 30 %
-    and more within a minute; a peak measured apart from the trial (and as the best of
-    rounds) compares the trial's mean speed with the VM's fastest moment."""
-
-    def __init__(
-        self,
-        dtypes: dict[str, torch.dtype],
-        device: str = "cpu",
-        sync: Callable[[], Any] | None = None,
-        every: int = 25,
-    ) -> None:
-        self.every = every  # trial steps between samples
-        self.operands = {k: _operands(t, device) for k, t in dtypes.items()}
-        self.sync = sync
-        self.samples: dict[str, list[float]] = {k: [] for k in dtypes}  # GFLOP/s
-
-    def __call__(self) -> None:
-        """One sample of each dtype: the best of three calls in a row (the first brings
-        the operands back into cache after the trial's steps)."""
-        for name, (a, b) in self.operands.items():
-            seconds = _time(lambda a=a, b=b: a @ b, 1, 0, self.sync, rounds=3)
-            self.samples[name].append(_flop(a) / seconds / 1e9)
-
-    def peaks(self) -> dict[str, float]:
-        """Each dtype's harmonic mean of its samples: the floor's time at each moment is
-        FLOP / peak, so the mean floor over the moments is FLOP / this."""
-        return {k: len(v) / sum(1 / x for x in v) for k, v in self.samples.items() if v}
+    a, b = operands(dtype, device)
+    return flop(a) / _time(lambda: a @ b, 5, sync=sync) / 1e9
 
 
 def _agent(cfg: Any, seed: int = 0) -> DQNAgent:
@@ -223,7 +175,7 @@ def bench(
     torch.set_num_threads(int(full.threads))
     keep_freed_memory()  # as every trial does (trial.setup)
     device = str(full.device)
-    sync = _sync_of(device)
+    sync = sync_of(device)
     cores = os.cpu_count() or 1
     results: dict[str, Any] = {
         "cores": cores,
@@ -383,9 +335,7 @@ def trial_rates_and_peaks(
     needs (fp32, and bf16 where the trial runs in it) sampled between the trials' stretches
     (`PeakProbe`). Top-level: worker processes run it."""
     torch.set_num_threads(1)
-    sync = _sync_of(device)
-    dtypes = {"fp32": torch.float32} | ({"bf16": torch.bfloat16} if precision == "bf16" else {})
-    probe = PeakProbe(dtypes, device, sync)
+    probe = PeakProbe(peak_dtypes(precision), device)
     probe()
     rates = trial_rates(overrides, steps, 1, teams, probe=probe)
     return rates, probe.peaks()
@@ -399,7 +349,7 @@ def update_in_loop(overrides: list[str], rounds: int = 12, steps: int = 10) -> d
     cfg = compose(overrides)
     present = list(cfg.robots.agents)
     env, obs, learners, group = _stage(cfg, present)
-    sync = _sync_of(str(cfg.device))
+    sync = sync_of(str(cfg.device))
 
     def timed_update() -> float:
         return _round(lambda: update_all(learners, group), 1, sync)

@@ -106,15 +106,34 @@ def mean_test_run_steps(folders: list[TrialFolder]) -> float | None:
 def wall_seconds_here(folders: list[TrialFolder], precision: str) -> list[float]:
     """Start-to-end seconds of the folders' trials that ran in one go on this CPU (same
     model and flags) in `precision`: what a trial takes here, measured."""
+    return [seconds for _, seconds in _timed_here(folders, precision)]
+
+
+def _timed_here(folders: list[TrialFolder], precision: str) -> list[tuple[dict, float]]:
     here = cpu_info()
-    seconds = []
+    timed = []
     for folder in folders:
         meta = folder.meta()
         if meta.get("cpu") != here or meta.get("precision") != precision or meta.get("resumed"):
             continue
         start, end = (dt.datetime.fromisoformat(meta[k]) for k in ("started", "ended"))
-        seconds.append((end - start).total_seconds())
-    return seconds
+        timed.append((meta, (end - start).total_seconds()))
+    return timed
+
+
+def own_peak_ratios(
+    folders: list[TrialFolder], precision: str, updates: int, gflop: float
+) -> list[float]:
+    """The measured floor ratio of each trial timed here (`wall_seconds_here`) that sampled
+    the matmul peak while it ran (`run.peak_every`): its seconds, less the sampling's,
+    over its updates at the peak of its own minutes, so the VM's drift is in both."""
+    ratios = []
+    for meta, seconds in _timed_here(folders, precision):
+        own = meta.get("peak_gflops") or {}
+        if "fp32" in own and (precision != "bf16" or "bf16" in own):
+            work = seconds - float(meta.get("peak_probe_s") or 0.0)
+            ratios.append(work / floor_seconds(updates, gflop, own, precision))
+    return ratios
 
 
 def project(
@@ -160,6 +179,9 @@ def project(
         out["archived_trials"][name] = len(folders)
         out["measured_trial_s"][name] = walls
         out["measured_floor_ratio"][name] = statistics.median(walls) / floor if walls else None
+        out["measured_floor_ratio_own_peak"][name] = own_peak_ratios(
+            folders, precision, updates, whole
+        )
         out["experiment_precision"] = precision
     counts = Counter(str(c.curriculum.name) for c in jobs)
     # joblib: one trial per core
@@ -179,7 +201,9 @@ def project(
         "floor_ratio_needed_work: against updates × update_gflop (the image part the "
         "Q-values depend on, which is what the update computes); "
         "measured_trial_s: the archive's trials that ran in one go on this CPU model and "
-        "flags in this precision, start to end"
+        "flags in this precision, start to end; measured_floor_ratio_own_peak: each of "
+        "those that sampled the matmul peak while it ran (run.peak_every) against the floor "
+        "at that peak"
     )
     return out
 
@@ -197,4 +221,5 @@ PROJECTION_KEYS = (
     "archived_trials",
     "measured_trial_s",
     "measured_floor_ratio",
+    "measured_floor_ratio_own_peak",
 )

@@ -105,6 +105,12 @@ def table(results: dict[str, Any]) -> str:
                 f"{results['archived_trials'][name]}): median {median(walls) / 60:.0f} min, "
                 f"floor_ratio {results['measured_floor_ratio'][name]:.2f}"
             )
+        own = results.get("measured_floor_ratio_own_peak", {}).get(name)
+        if own:
+            lines.append(
+                f"  the {len(own)} of them that sampled the peak while they ran, against it: "
+                f"floor_ratio {min(own):.2f}–{max(own):.2f} (median {median(own):.2f})"
+            )
     lines.append(
         f"projected_full_experiment_s: {results['projected_full_experiment_s']:.0f} "
         f"({results['projected_full_experiment_s'] / 3600:.1f} h)"

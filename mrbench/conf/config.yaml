@@ -38,6 +38,7 @@ run:
   fresh: false            # true: start an existing trial folder over
   progress_every: 10.0    # seconds between progress lines (only on a terminal)
   record_every: 10        # recording.rrd: every n-th training step (0: no recording)
+  peak_every: 1000        # steps between samples of the matmul peak, ≈ 0.1 s each (meta.json; 0: none)
 
 hydra:
   job:
