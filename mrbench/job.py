@@ -1,5 +1,6 @@
 """One trial into its run folder: skip it when complete, resume it from its checkpoint,
-checkpoint, tables, recording and progress as it runs, and a result line whatever happens."""
+checkpoint, tables, recording, progress and the matmul peak (`run.peak_every`) as it runs, and a
+result line whatever happens."""
 
 from __future__ import annotations
 
@@ -32,7 +33,8 @@ from mrbench.view.record import Recorder
 
 
 class StoreHook(trial_lib.Hook):
-    """Checkpoints, tables and the recording into the trial folder; progress on the terminal."""
+    """Checkpoints, tables, the recording and the peak samples into the trial folder; progress
+    on the terminal."""
 
     def __init__(
         self,
