@@ -107,9 +107,14 @@ def table(results: dict[str, Any]) -> str:
             )
         own = results.get("measured_floor_ratio_own_peak", {}).get(name)
         if own:
+            spread = (
+                f"{own[0]:.2f}"
+                if len(own) == 1
+                else (f"{min(own):.2f}–{max(own):.2f} (median {median(own):.2f})")
+            )
             lines.append(
                 f"  the {len(own)} of them that sampled the peak while they ran, against it: "
-                f"floor_ratio {min(own):.2f}–{max(own):.2f} (median {median(own):.2f})"
+                f"floor_ratio {spread}"
             )
     lines.append(
         f"projected_full_experiment_s: {results['projected_full_experiment_s']:.0f} "
