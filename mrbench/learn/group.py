@@ -20,10 +20,9 @@ import torch.nn.functional as F
 from torch.func import functional_call, grad_and_value, vmap
 
 from mrbench.learn.dqn import DQNAgent
-from mrbench.learn.optim import rmsprop_graves_
+from mrbench.learn.optim import HYPER_KEYS, STATE_KEYS, rmsprop_graves_
 
 Tensor = torch.Tensor
-STATE_KEYS = ("n", "g", "delta")
 
 
 def _stack_and_share(tensors: list[Tensor]) -> Tensor:
@@ -64,7 +63,7 @@ class LearnerGroup:
             for key in STATE_KEYS:
                 self.state[key].append(_stack_and_share([s[key] for s in states]))
         group = first.optimizer.param_groups[0]
-        self.hyper = {k: float(group[k]) for k in ("lr", "alpha", "momentum", "eps")}
+        self.hyper = {k: float(group[k]) for k in HYPER_KEYS}
         self.gamma = first.gamma
         self.bf16 = first.bf16
         self.batch_size = first.batch_size
