@@ -71,12 +71,7 @@ class PeakProbe:
     def peaks(self) -> dict[str, float]:
         """Each dtype's harmonic mean of its samples: the floor's time at each moment is
         FLOP / peak, so the mean floor over the moments is FLOP / this."""
-        return harmonic_peaks(self.samples)
-
-
-def harmonic_peaks(samples: dict[str, list[float]]) -> dict[str, float]:
-    """Each dtype's harmonic mean of its GFLOP/s samples (none where it has none)."""
-    return {k: len(v) / sum(1 / x for x in v) for k, v in samples.items() if v}
+        return {k: len(v) / sum(1 / x for x in v) for k, v in self.samples.items() if v}
 
 
 def peak_dtypes(precision: str) -> dict[str, torch.dtype]:
