@@ -49,6 +49,12 @@ def run(ctx: typer.Context) -> None:
         check_args(args)
     except (ConfigError, ConfigMismatch) as err:
         raise fail(str(err)) from None
+    from mrbench.run_help import run_help
+
+    text = run_help(args)  # --help: Hydra's text without Hydra's listing of its own groups
+    if text is not None:
+        print(text)
+        return
     from mrbench.app import main as hydra_main  # torch, the simulator: only to run trials
 
     sys.argv = ["mrbench run", *args]

@@ -12,7 +12,7 @@ import argparse
 import os
 import tempfile
 from pathlib import Path
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
 from hydra._internal.utils import get_args_parser
@@ -56,17 +56,8 @@ def _flags(parser: argparse.ArgumentParser) -> list[str]:
 def expand(overrides: list[str], multirun: bool) -> list[list[str]]:
     """The override list of each job Hydra's basic sweeper would launch."""
     parser = OverridesParser.create()
-    try:
-        parsed = parser.parse_overrides(overrides)
-    except Exception as err:  # hydra's parser raises its own exception types
-        raise ConfigError(str(err).splitlines()[0]) from None
-    first = [
-        f"{o.get_key_element()}={next(iter(o.sweep_string_iterator()))}"
-        if o.is_sweep_override()
-        else o.input_line
-        for o in parsed
-    ]
-    head = compose(first, hydra=True)
+    parsed = _parse(parser, overrides)
+    head = compose(first_job(overrides), hydra=True)
     multirun = multirun or head.hydra.mode == RunMode.MULTIRUN
     if not multirun:
         if any(o.is_sweep_override() for o in parsed):
@@ -76,6 +67,23 @@ def expand(overrides: list[str], multirun: bool) -> list[list[str]]:
     items = [f"{k}={v}" for k, v in params.items()] + overrides  # as BasicSweeper joins them
     (jobs,) = BasicSweeper.split_arguments(parser.parse_overrides(items), None)
     return [list(job) for job in jobs]
+
+
+def first_job(overrides: list[str]) -> list[str]:
+    """`overrides` with each sweep (`seed=0,1`) at its first value: the first job's."""
+    return [
+        f"{o.get_key_element()}={next(iter(o.sweep_string_iterator()))}"
+        if o.is_sweep_override()
+        else o.input_line
+        for o in _parse(OverridesParser.create(), overrides)
+    ]
+
+
+def _parse(parser: OverridesParser, overrides: list[str]) -> list[Any]:
+    try:
+        return parser.parse_overrides(overrides)
+    except Exception as err:  # hydra's parser raises its own exception types
+        raise ConfigError(str(err).splitlines()[0]) from None
 
 
 def check_args(args: list[str]) -> int:

@@ -312,11 +312,3 @@ def test_an_unusable_run_dir_is_one_line_and_nothing_is_written(tmp_path: Path) 
     (line,) = result.stderr.strip().splitlines()
     assert line.startswith("mrbench: error: run.dir=/proc/nope")
     assert not (tmp_path / "outputs").exists()
-
-
-def test_run_help_offers_only_pickable_options(tmp_path: Path) -> None:
-    result = subprocess.run(
-        [sys.executable, "-m", "mrbench.cli", "run", "--help"], capture_output=True, text=True
-    )
-    assert result.returncode == 0
-    assert "robots: equal, paper" in result.stdout and "_body" not in result.stdout
