@@ -90,12 +90,13 @@ def report(
 ) -> None:
     """Regenerate the paper's figures and a summary with statistics from run folders."""
     from mrbench.report.aggregate import ReportError, load
-    from mrbench.report.summary import report as write_report
 
     try:
         experiments = load(runs_dirs or [Path("runs")])
     except ReportError as err:
         raise fail(str(err)) from None
+    from mrbench.report.summary import report as write_report  # matplotlib: only now
+
     for name, exp in sorted(experiments.items()):
         if not exp.conditions:
             typer.echo(f"{name}: no complete trial, skipped", err=True)
@@ -178,13 +179,7 @@ def view(
 
     import yaml
 
-    from mrbench.view.record import (
-        RECORDING,
-        disable_analytics,
-        longest_traced_run,
-        rerun_command,
-        save_blueprint,
-    )
+    from mrbench.store.runs import RECORDING
 
     recording = run_dir / RECORDING
     config = run_dir / "config.yaml"
@@ -195,6 +190,13 @@ def view(
         why = "its run recorded nothing (run.record_every=0)" if meta.is_file() else "not yet"
         raise fail(f"RUN_DIR {run_dir}: no {RECORDING}: {why}")
     agents = list(yaml.safe_load(config.read_text())["robots"]["agents"])
+    from mrbench.view.record import (  # rerun: only now
+        disable_analytics,
+        longest_traced_run,
+        rerun_command,
+        save_blueprint,
+    )
+
     with tempfile.TemporaryDirectory() as tmp:
         layout = save_blueprint(Path(tmp) / "mrbench.rbl", agents, longest_traced_run(run_dir))
         if save is not None:
@@ -261,12 +263,14 @@ def video(
     ] = None,
 ) -> None:
     """Write a traced test run as an mp4: arena, robots, trails, cameras, collisions."""
-    from mrbench.view.video import load_run, write_video
+    from mrbench.view.traces import load_run
 
     if out.suffix != ".mp4":
         raise fail(f"--out {out}: must end in .mp4")
     try:
         test = load_run(run_dir, evaluation, run)
+        from mrbench.view.video import write_video  # OpenCV, the camera: only now
+
         frames = write_video(test, out, still)
     except ConfigError as err:
         raise fail(str(err)) from None
@@ -291,10 +295,13 @@ def bench(
     """Measure update, acting, evaluation, camera, short trials; project the paper's cost."""
     import json
 
-    from mrbench.bench.measure import bench as run_bench
-    from mrbench.bench.table import table
+    from mrbench.config import compose
 
     try:
+        compose(overrides or [])  # refused before torch and the simulator load
+        from mrbench.bench.measure import bench as run_bench
+        from mrbench.bench.table import table
+
         results = run_bench(steps, overrides or [], archive)
     except ConfigError as err:
         raise fail(str(err)) from None
@@ -315,11 +322,14 @@ def arena(
     seed: Annotated[int, typer.Option(help="seed of the start-point draw and jitter")] = 0,
 ) -> None:
     """Draw the world: arena, robots, sensor rays and each robot's camera image."""
-    from mrbench.env.multi_robot import make_env
-    from mrbench.view.draw import draw_arena
+    from mrbench.config import compose
 
     try:
-        env = make_env(overrides)
+        compose(overrides or [])  # refused before torch, the simulator and matplotlib load
+        from mrbench.env.multi_robot import make_env
+        from mrbench.view.draw import draw_arena
+
+        env = make_env(overrides)  # composed again, from compose's kept copy
     except ConfigError as err:
         raise fail(str(err)) from None
     try:

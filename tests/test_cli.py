@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from mrbench.bench.measure import CLI_COMMANDS
+from mrbench.bench.measure import CLI_COMMANDS, CLI_REFUSALS
 from mrbench.cli import app
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -71,4 +71,5 @@ def test_help_refusals_and_ls_load_no_heavy_library(args: list[str], tmp_path: P
     )
     code_, heavy = proc.stdout.strip().split(" ", 1)
     assert heavy == "[]", (args, heavy)
-    assert int(code_) == (2 if "agent.gamma=abc" in args else 0), proc.stdout
+    assert int(code_) == (2 if tuple(args) in CLI_REFUSALS else 0), proc.stdout
+    assert [p.name for p in tmp_path.iterdir()] == ["runs"]  # nothing written

@@ -9,7 +9,8 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from mrbench.view.video import Painter, load_run
+from mrbench.view.traces import load_run
+from mrbench.view.video import Painter
 
 
 def _trial(runs: Path) -> Path:

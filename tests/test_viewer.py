@@ -16,8 +16,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from mrbench.store.runs import RECORDING
 from mrbench.view.palette import robot_rgb
-from mrbench.view.record import RECORDING, longest_traced_run, rerun_command, save_blueprint
+from mrbench.view.record import longest_traced_run, rerun_command, save_blueprint
 
 pytestmark = pytest.mark.slow
 

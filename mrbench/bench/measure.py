@@ -375,15 +375,27 @@ def update_in_loop(overrides: list[str], rounds: int = 12, steps: int = 10) -> d
     }
 
 
-# what a user types and expects at once: help, a refusal, the store's listing
+# bad input each command refuses (exit 2) before it loads torch, the simulator, rerun or
+# matplotlib: a bad override, a folder that is not there
+CLI_REFUSALS: tuple[tuple[str, ...], ...] = (
+    ("run", "agent.gamma=abc"),
+    ("arena", "arena=hexagon"),
+    ("bench", "arena=hexagon"),
+    ("report", "no-such-folder"),
+    ("video", "no-such-folder"),
+    ("view", "no-such-folder"),
+    ("retest", "no-such-folder"),
+    ("archive", "no-such-folder", "no-such-archive"),
+)
+# what a user types and expects at once: help, the refusals, the store's listing
 CLI_COMMANDS: tuple[tuple[str, ...], ...] = (
     ("--help",),
     ("run", "--help"),
-    ("run", "agent.gamma=abc"),
     ("ls",),
     ("report", "--help"),
     ("view", "--help"),
     ("retest", "--help"),
+    *CLI_REFUSALS,
 )
 
 

@@ -527,7 +527,8 @@ def _hand_over_section(exp: Experiment, slow: str) -> list[str]:
 
 def _video(exp: Experiment, out: Path) -> dict[str, str]:
     """The longest late test run as longest_test_run.mp4 (mrbench video), and where from."""
-    from mrbench.view.video import load_run, write_video
+    from mrbench.view.traces import load_run
+    from mrbench.view.video import write_video
 
     longest = figures.pick_runs(exp)[2]
     if longest is None:

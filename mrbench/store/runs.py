@@ -87,6 +87,7 @@ def stored_config(cfg: DictConfig) -> dict[str, Any]:
 
 
 RETEST_DIR: Final = "retest"  # a trial folder's `mrbench retest` tables
+RECORDING: Final = "recording.rrd"  # a trial folder's rerun recording (mrbench/view/record.py)
 AS_RUN: Final = "as-run"  # the table of a retest without overrides
 
 

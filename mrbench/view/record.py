@@ -24,10 +24,10 @@ from omegaconf import DictConfig
 
 from mrbench.sim.arena import Arena, Box
 from mrbench.sim.kinematics import sensor_angles
+from mrbench.store.runs import RECORDING
 from mrbench.view.palette import robot_rgb
 
 APP_ID: Final = "mrbench"
-RECORDING: Final = "recording.rrd"
 PARTS: Final = "recording.parts"
 METRICS: Final = ("wall", "robot", "overtakes")
 TRAIL_EVERY: Final[int] = 20  # eval steps between trajectory strips (each holds the path so far)

@@ -10,67 +10,23 @@ from them with the ray-cast camera (the same pixels the robots saw with `camera=
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Final
 
 import cv2
 import numpy as np
-from omegaconf import DictConfig, OmegaConf
 
 from mrbench.errors import ConfigError
 from mrbench.sim.arena import Arena
 from mrbench.sim.raycast import RaycastCamera
 from mrbench.view.palette import robot_rgb
+from mrbench.view.traces import TestRun
 
 PX_PER_M: Final[float] = 180.0  # arena panel scale
 CAMERA_SCALE: Final[int] = 5  # each camera pixel as a 5 × 5 block
 MARGIN: Final[int] = 12  # px around the arena
 FPS: Final[int] = 20
 HIT_BGR: Final = (0, 0, 230)
-
-
-@dataclass
-class TestRun:
-    """One test run of one traced evaluation."""
-
-    cfg: DictConfig
-    agents: list[str]
-    evaluation: int
-    run: int
-    poses: np.ndarray  # (T+1, N, 3) float32 x, y, yaw; T the steps survived
-    hits: list[tuple[int, int, str]]  # (step, robot index, wall/robot)
-
-
-def traced_evaluations(run_dir: Path) -> list[int]:
-    return sorted(int(p.stem.split("-")[1]) for p in (run_dir / "trajectories").glob("eval-*.npz"))
-
-
-def load_run(run_dir: Path, evaluation: int | None = None, run: int | None = None) -> TestRun:
-    """Test run `run` (default: the longest) of traced evaluation `evaluation` (default:
-    the last traced one) of the trial in `run_dir`."""
-    traced = traced_evaluations(run_dir)
-    if not (run_dir / "config.yaml").is_file() or not traced:
-        raise ConfigError(f"RUN_DIR {run_dir}: no traced evaluation (trajectories/eval-*.npz)")
-    k = traced[-1] if evaluation is None else evaluation
-    if k not in traced:
-        raise ConfigError(f"--eval {k}: not traced in {run_dir}; one of {traced}")
-    trace = np.load(run_dir / "trajectories" / f"eval-{k:04d}.npz")
-    steps = trace["steps"]
-    j = int(np.argmax(steps)) if run is None else run
-    if not 0 <= j < len(steps):
-        raise ConfigError(f"--run {j}: evaluation {k} has test runs 0 to {len(steps) - 1}")
-    hits = [
-        (int(t), int(i), str(kind))
-        for r, t, i, kind in zip(
-            trace["hit_run"], trace["hit_step"], trace["hit_agent"], trace["hit_kind"], strict=True
-        )
-        if r == j
-    ]
-    cfg = OmegaConf.load(run_dir / "config.yaml")
-    assert isinstance(cfg, DictConfig)
-    poses = trace["poses"][j, : int(steps[j]) + 1]
-    return TestRun(cfg, [str(a) for a in trace["agents"]], k, j, poses, hits)
 
 
 class Painter:
