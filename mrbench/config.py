@@ -7,7 +7,6 @@ Every bad value is refused here, before a world is built or anything is written,
 from __future__ import annotations
 
 import copy
-import functools
 import math
 import os
 from dataclasses import dataclass, field
@@ -245,21 +244,31 @@ def compose(overrides: list[str] | None = None, hydra: bool = False) -> DictConf
     and merges every YAML file at each call (≈ 0.17 s, most of a unit test's time), so
     each process keeps its last `COMPOSED` results without Hydra's node and hands out
     copies (≈ 5 ms); `conf/` is package data and does not change while a process runs.
-    Hydra's node holds the working directory, so those are composed each time.
+    Hydra's node holds the working directory, so those are composed each time; their job
+    part (the config without that node, as Hydra's compose API makes it) is kept.
     """
-    overrides = list(overrides or [])
+    key = tuple(overrides or [])
     if hydra:
-        return _compose(tuple(overrides), hydra=True)
-    return copy.deepcopy(_composed(tuple(overrides)))
+        cfg = _compose(key, hydra=True)
+        job = copy.deepcopy(cfg)
+        with open_dict(job):
+            del job["hydra"]  # what Hydra's compose API returns without its node
+        _keep(key, job)  # `mrbench run` checks the job right after reading Hydra's mode
+        return cfg
+    return copy.deepcopy(_KEPT[key] if key in _KEPT else _keep(key, _compose(key, hydra=False)))
 
 
 COMPOSED: Final[int] = 128  # configs a process keeps composed
+_KEPT: dict[tuple[str, ...], DictConfig] = {}  # the validated configs, oldest first
 
 
-@functools.lru_cache(maxsize=COMPOSED)
-def _composed(overrides: tuple[str, ...]) -> DictConfig:
-    """The validated config of `overrides`, kept (ConfigErrors are not)."""
-    return _compose(overrides, hydra=False)
+def _keep(key: tuple[str, ...], cfg: DictConfig) -> DictConfig:
+    """Keep `cfg` as the config of overrides `key`, forgetting the oldest past COMPOSED."""
+    _KEPT.pop(key, None)
+    _KEPT[key] = cfg
+    while len(_KEPT) > COMPOSED:
+        del _KEPT[next(iter(_KEPT))]
+    return cfg
 
 
 def _compose(overrides: tuple[str, ...], hydra: bool) -> DictConfig:

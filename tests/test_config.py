@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import pytest
+from omegaconf import OmegaConf
 
+from mrbench import config
 from mrbench.config import ConfigError, compose, group_options
 
 
@@ -75,3 +77,15 @@ def test_a_composed_config_is_a_fresh_copy_each_time() -> None:
     again = compose(["agent.batch_size=4"])
     assert again.agent.batch_size == 4 and again is not first
     assert compose(["agent.batch_size=4"]) == again
+
+
+def test_the_job_part_of_a_hydra_compose_is_what_compose_makes() -> None:
+    """`mrbench run` reads Hydra's mode, then checks the job: the kept job part must be
+    exactly the config compose makes without Hydra's node."""
+    overrides = ["arena=oval", "agent.gamma=0.9", "curriculum=slow_first"]
+    config._KEPT.pop(tuple(overrides), None)  # kept by an earlier test: start without it
+    fresh = config._compose(tuple(overrides), hydra=False)
+    assert "hydra" in compose(overrides, hydra=True)
+    kept = compose(overrides)
+    assert "hydra" not in kept and OmegaConf.to_yaml(kept) == OmegaConf.to_yaml(fresh)
+    assert OmegaConf.is_struct(kept) and OmegaConf.is_struct(fresh)
