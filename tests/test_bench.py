@@ -31,6 +31,7 @@ KEYS = {
     "floor_ratio",
     "floor_ratio_same_minutes",
     "matmul_peak_during_trials",
+    "matmul_peak_at_start",
     "update_in_loop",
     "floor_ratio_needed_work",
     "update_gflop_whole_image",
@@ -60,6 +61,9 @@ def test_bench_writes_every_key(tmp_path: Path) -> None:
     # and 0.013 of the head (192 → 256 → 5: forward and both gradients online, the target's forward)
     assert results["update_gflop"] == pytest.approx(0.953, abs=0.003)
     assert "projected_full_experiment_s" in proc.stdout
+    peak, start = results["matmul_peak_gflops_per_core"], results["matmul_peak_at_start"]
+    assert all(peak[k] >= v for k, v in start.items())
+    assert all(peak[k] >= v for k, v in results["matmul_peak_during_trials"].items())
 
 
 def test_a_bad_override_or_an_absent_gpu_is_a_clear_error() -> None:
@@ -217,6 +221,9 @@ def test_the_peak_beside_the_short_trials_is_sampled_between_their_steps(
         def peaks(self) -> dict[str, float]:
             return dict.fromkeys(self.dtypes, 70.0)
 
+        def best(self) -> dict[str, float]:
+            return dict.fromkeys(self.dtypes, 80.0)
+
     def rates(*args: Any, probe: Any = None) -> dict[str, float]:
         assert probe is made[-1] and probe.calls == 1  # one sample before the first trial
         return {"3_robots": 1.0}
@@ -224,9 +231,18 @@ def test_the_peak_beside_the_short_trials_is_sampled_between_their_steps(
     monkeypatch.setattr(measure, "PeakProbe", Probe)
     monkeypatch.setattr(measure, "trial_rates", rates)
     got = measure.trial_rates_and_peaks([], 10, [["slow"]], "bf16", "cpu")
-    assert got == ({"3_robots": 1.0}, {"fp32": 70.0, "bf16": 70.0})
+    assert got == ({"3_robots": 1.0}, {"fp32": 70.0, "bf16": 70.0}, {"fp32": 80.0, "bf16": 80.0})
     # fp32 trials: their floor needs no bf16 peak (slow to measure where it is emulated)
     assert measure.trial_rates_and_peaks([], 10, [], "fp32", "cpu")[1] == {"fp32": 70.0}
+
+
+def test_the_peak_is_the_best_the_bench_saw() -> None:
+    from mrbench.bench.measure import best_peaks
+
+    start = {"fp32": 52.0, "bf16": 1.0}
+    sampled = ({"fp32": 84.0}, {"fp32": 80.0})  # fp32 trials sample no bf16
+    assert best_peaks(start, sampled) == {"fp32": 84.0, "bf16": 1.0}
+    assert best_peaks({"fp32": 90.0, "bf16": 1.0}, sampled) == {"fp32": 90.0, "bf16": 1.0}
 
 
 def test_the_peak_probe_takes_the_harmonic_mean_of_its_samples() -> None:
@@ -239,6 +255,7 @@ def test_the_peak_probe_takes_the_harmonic_mean_of_its_samples() -> None:
     assert len(probe.samples["fp32"]) == 1 and probe.samples["fp32"][0] > 0
     probe.samples["fp32"] = [60.0, 100.0]  # the floor's time: 1/60 and 1/100 per GFLOP
     assert probe.peaks() == {"fp32": pytest.approx(75.0)}  # 2 / (1/60 + 1/100)
+    assert probe.best() == {"fp32": 100.0}
 
 
 def test_a_short_trial_leaves_its_probes_time_out(monkeypatch: pytest.MonkeyPatch) -> None:

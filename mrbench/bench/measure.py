@@ -185,7 +185,7 @@ def bench(
         "cpu": cpu(full),
     }
     peak32, peak16 = (matmul_peak(t, device, sync) for t in (torch.float32, torch.bfloat16))
-    results["matmul_peak_gflops_per_core"] = {"fp32": peak32, "bf16": peak16}
+    results["matmul_peak_at_start"] = {"fp32": peak32, "bf16": peak16}
 
     # the DQN update: each precision, and every robot's update together (per robot)
     small = "agent.replay_capacity=1000"
@@ -217,17 +217,15 @@ def bench(
         seconds = row["ms"] / 1e3
         gflop = results["update_gflop_whole_image"] if "whole" in name else flops / 1e9
         row["gflops"] = gflop / seconds
-        row["of_peak"] = row["gflops"] / (peak16 if name == "bf16" else peak32)
         row["speedup_vs_fp32"] = updates["fp32"]["ms"] / row["ms"]
     results["update"] = updates
-    conv = {
+    results["update_convolutions"] = {
         "ms": 1e3 * times["convolutions"],
         "gflop": conv_gflop,
+        "gflops": conv_gflop / times["convolutions"],
         "precision": precision,
         "of_update": times["convolutions"] / times[precision],
-        "of_peak": conv_gflop / times["convolutions"] / (peak16 if precision == "bf16" else peak32),
     }
-    results["update_convolutions"] = conv
 
     # acting and evaluation
     agent = _agent(cfg)
@@ -270,13 +268,15 @@ def bench(
             pool.submit(trial_rates_and_peaks, trial_conf, steps, teams, precision, device)
             for _ in range(cores)
         ]
-        parallel, peaks = zip(*(future.result() for future in futures), strict=True)
+        parallel, peaks, bests = zip(*(future.result() for future in futures), strict=True)
     results["trial_steps_per_s_all_cores"] = {
         key: float(np.mean([p[key] for p in parallel])) for key in parallel[0]
     }
     results["matmul_peak_during_trials"] = {
         key: float(np.mean([p[key] for p in peaks])) for key in peaks[0]
     }
+    results["matmul_peak_gflops_per_core"] = best_peaks(results["matmul_peak_at_start"], bests)
+    _of_peak(results)
     everyone = f"{len(teams[-1])}_robots_updates"
     one = trial_rates(trial_conf, steps, cores, teams[-1:], [everyone])
     torch.set_num_threads(int(full.threads))
@@ -330,15 +330,32 @@ def trial_rates(
 
 def trial_rates_and_peaks(
     overrides: list[str], steps: int, teams: list[list[str]], precision: str, device: str
-) -> tuple[dict[str, float], dict[str, float]]:
+) -> tuple[dict[str, float], dict[str, float], dict[str, float]]:
     """`trial_rates` on one thread, and the matmul peak of the dtypes the trial floor
     needs (fp32, and bf16 where the trial runs in it) sampled between the trials' stretches
-    (`PeakProbe`). Top-level: worker processes run it."""
+    (`PeakProbe`): the samples' harmonic mean and their best. Top-level: worker processes
+    run it."""
     torch.set_num_threads(1)
     probe = PeakProbe(peak_dtypes(precision), device)
     probe()
     rates = trial_rates(overrides, steps, 1, teams, probe=probe)
-    return rates, probe.peaks()
+    return rates, probe.peaks(), probe.best()
+
+
+def best_peaks(start: dict[str, float], sampled: tuple[dict[str, float], ...]) -> dict[str, float]:
+    """Each dtype's peak: the best the bench saw, at its start or in any process's samples
+    beside the short trials. A VM's speed drifts: a start in a slow second (52 against the
+    84 GFLOP/s sampled a minute later, on the AVX2 EPYC) put the floor above the trials."""
+    return {k: max([v, *(b[k] for b in sampled if k in b)]) for k, v in start.items()}
+
+
+def _of_peak(results: dict[str, Any]) -> None:
+    """Each update's and the convolutions' share of the peak of their precision."""
+    peaks = results["matmul_peak_gflops_per_core"]
+    for name, row in results["update"].items():
+        row["of_peak"] = row["gflops"] / peaks["bf16" if name == "bf16" else "fp32"]
+    conv = results["update_convolutions"]
+    conv["of_peak"] = conv["gflops"] / peaks[conv["precision"]]
 
 
 def update_in_loop(overrides: list[str], rounds: int = 12, steps: int = 10) -> dict[str, Any]:

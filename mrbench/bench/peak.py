@@ -73,6 +73,10 @@ class PeakProbe:
         FLOP / peak, so the mean floor over the moments is FLOP / this."""
         return {k: len(v) / sum(1 / x for x in v) for k, v in self.samples.items() if v}
 
+    def best(self) -> dict[str, float]:
+        """Each dtype's fastest sample."""
+        return {k: max(v) for k, v in self.samples.items() if v}
+
 
 def peak_dtypes(precision: str) -> dict[str, torch.dtype]:
     """The dtypes a trial's floor needs: fp32, and bf16 where the trial runs in it."""
