@@ -248,7 +248,9 @@ def test_same_seed_same_metrics_across_launchers_and_a_reused_worker(tmp_path: P
 
 
 def _start_and_wait_for_a_checkpoint(tmp_path: Path, runs: Path) -> subprocess.Popen:
-    args = [*TINY, "train.steps=400"]
+    # long enough never to finish before the test signals it: 400 steps once ran to the end
+    # first (≈ 30 steps/s on an idle core, 13 s after the first checkpoint)
+    args = [*TINY, "train.steps=20000"]
     command = [sys.executable, "-m", "mrbench.cli", "run", *args, f"run.dir={runs}"]
     proc = subprocess.Popen(
         command, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
@@ -264,9 +266,12 @@ def test_sigterm_marks_the_trial_interrupted_and_ls_tells_live_from_dead(tmp_pat
     proc = _start_and_wait_for_a_checkpoint(tmp_path, runs)
     (folder,) = runs.glob("tiny/*/seed=0")
     ls = [sys.executable, "-m", "mrbench.cli", "ls", str(runs)]
-    live = subprocess.run(ls, capture_output=True, text=True).stdout
-    proc.send_signal(signal.SIGTERM)
-    assert proc.wait(timeout=60) != 0
+    try:
+        live = subprocess.run(ls, capture_output=True, text=True).stdout
+        proc.send_signal(signal.SIGTERM)
+        assert proc.wait(timeout=60) != 0
+    finally:
+        proc.kill()
     assert "running" in live and "interrupted" not in live  # its lock was held
     assert TrialFolder(folder).meta()["status"] == "interrupted"
     dead = subprocess.run(ls, capture_output=True, text=True).stdout
