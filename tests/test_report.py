@@ -189,6 +189,18 @@ def test_the_report_is_rebuilt_identically(store: Path, tmp_path: Path) -> None:
     assert first == second
 
 
+def test_a_trials_evaluation_means_are_computed_once_and_handed_out_as_copies(
+    store: Path,
+) -> None:
+    from mrbench.report.figures import eval_means
+
+    trial = load([store])["exp"].trials[0]
+    first = eval_means(trial)
+    assert first["steps"].tolist() == trial.evals.groupby("eval")["steps"].mean().tolist()
+    first["steps"] = -1.0  # a caller's change reaches no later caller
+    assert (eval_means(trial)["steps"] >= 0).all() and trial.means is not None
+
+
 def test_the_stage_tables_pool_each_seeds_stage_mean(store: Path) -> None:
     from mrbench.report import stages
 

@@ -32,6 +32,7 @@ class TrialData:
     train: pd.DataFrame
     evals: pd.DataFrame
     retests: dict[str, pd.DataFrame] = field(default_factory=dict)  # retest/<name>.csv
+    means: pd.DataFrame | None = field(default=None, repr=False, compare=False)  # eval_means
 
     @property
     def name(self) -> str:

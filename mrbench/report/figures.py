@@ -98,7 +98,14 @@ def fig6(exp: Experiment, cond: Condition, out: Path) -> pd.DataFrame:
 
 
 def eval_means(trial: TrialData) -> pd.DataFrame:
-    """Mean test-run steps per evaluation of one trial, with both step axes."""
+    """Mean test-run steps per evaluation of one trial, with both step axes: computed once
+    per trial (a report asks 17 times for each) and handed out as a copy."""
+    if trial.means is None:
+        trial.means = _eval_means(trial)
+    return trial.means.copy()
+
+
+def _eval_means(trial: TrialData) -> pd.DataFrame:
     g = trial.evals.groupby("eval")
     df = g.agg(
         env_step=("env_step", "first"),
