@@ -325,11 +325,11 @@ def arena(
     from mrbench.config import compose
 
     try:
-        compose(overrides or [])  # refused before torch, the simulator and matplotlib load
-        from mrbench.env.multi_robot import make_env
+        cfg = compose(overrides or [])  # refused before torch, the simulator and matplotlib
+        from mrbench.env.multi_robot import MultiRobotEnv
         from mrbench.view.draw import draw_arena
 
-        env = make_env(overrides)  # composed again, from compose's kept copy
+        env = MultiRobotEnv(cfg)
     except ConfigError as err:
         raise fail(str(err)) from None
     try:

@@ -57,7 +57,7 @@ def expand(overrides: list[str], multirun: bool) -> list[list[str]]:
     """The override list of each job Hydra's basic sweeper would launch."""
     parser = OverridesParser.create()
     parsed = _parse(parser, overrides)
-    head = compose(first_job(overrides), hydra=True)
+    head = compose(_first_values(parsed), hydra=True)
     multirun = multirun or head.hydra.mode == RunMode.MULTIRUN
     if not multirun:
         if any(o.is_sweep_override() for o in parsed):
@@ -71,11 +71,15 @@ def expand(overrides: list[str], multirun: bool) -> list[list[str]]:
 
 def first_job(overrides: list[str]) -> list[str]:
     """`overrides` with each sweep (`seed=0,1`) at its first value: the first job's."""
+    return _first_values(_parse(OverridesParser.create(), overrides))
+
+
+def _first_values(parsed: list[Any]) -> list[str]:
     return [
         f"{o.get_key_element()}={next(iter(o.sweep_string_iterator()))}"
         if o.is_sweep_override()
         else o.input_line
-        for o in _parse(OverridesParser.create(), overrides)
+        for o in parsed
     ]
 
 

@@ -33,6 +33,8 @@ def run_help(args: list[str]) -> str | None:
         return None
     try:
         first = first_job(ns.overrides)  # a sweep's help: its first job's config
+        # Hydra's compose API, not mrbench.config.compose: its typed validation rewrites
+        # the config Hydra's help prints (the test against Hydra's text fails with it)
         with initialize_config_dir(config_dir=str(CONF_DIR), version_base=None):
             cfg = compose(config_name="config", overrides=first, return_hydra_config=True)
         template = string.Template(cfg.hydra.help.template)

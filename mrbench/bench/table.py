@@ -10,12 +10,15 @@ def table(results: dict[str, Any]) -> str:
     """The terminal view of `bench`'s results."""
     u = results["update"]
     info = results["cpu"]
+    peak, start = results["matmul_peak_gflops_per_core"], results["matmul_peak_at_start"]
     lines = [
         f"cpu: {info['model']} (AMX bf16: {info['amx_bf16']}, AVX-512 BF16: "
         f"{info['avx512_bf16']}); device={results['device']}",
         f"agent.precision={info.get('requested', info['precision'])} takes {info['precision']}: "
         f"{info.get('why', '')}",
-        _peak_line(results),
+        f"matmul peak per core: fp32 {peak['fp32']:.0f} GFLOP/s, bf16 {peak['bf16']:.0f} "
+        f"GFLOP/s (the best the bench saw; at its start {start['fp32']:.0f} and "
+        f"{start['bf16']:.0f})",
         f"DQN update ({results['update_gflop']:.2f} GFLOP; "
         f"{results.get('update_gflop_whole_image', results['update_gflop']):.2f} "
         "on the whole image):",
@@ -121,14 +124,3 @@ def table(results: dict[str, Any]) -> str:
     )
     lines.append(f"assumptions: {results['assumptions']}")
     return "\n".join(lines)
-
-
-def _peak_line(results: dict[str, Any]) -> str:
-    peak = results["matmul_peak_gflops_per_core"]
-    line = f"matmul peak per core: fp32 {peak['fp32']:.0f} GFLOP/s, bf16 {peak['bf16']:.0f} GFLOP/s"
-    start = results.get("matmul_peak_at_start")
-    if start:  # benches before it took the start's as the peak
-        line += (
-            f" (the best the bench saw; at its start {start['fp32']:.0f} and {start['bf16']:.0f})"
-        )
-    return line
