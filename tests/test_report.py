@@ -161,6 +161,22 @@ def test_partial_and_mismatched_trials_are_named_not_pooled(store: Path, tmp_pat
     assert "excluded `exp/curriculum=none/seed=3`" in summary and "not pooled" in summary
 
 
+def test_the_summary_gives_the_precision_each_trial_ran_in_and_why(
+    store: Path, tmp_path: Path
+) -> None:
+    """`agent.precision=auto` (the default) decides per machine: the summary shows what it
+    took (meta.json), not the word auto, and the reason once."""
+    why = "auto: the CPU has neither AVX-512 BF16 nor AMX (bf16 would be emulated)"
+    for meta_path in store.glob("exp/*/seed=*/meta.json"):
+        meta = json.loads(meta_path.read_text())
+        meta |= {"precision": "fp32", "precision_reason": why}
+        meta_path.write_text(json.dumps(meta))
+    report(load([store])["exp"], tmp_path / "out")
+    summary = (tmp_path / "out" / "summary.md").read_text()
+    assert summary.count("| fp32 (asked: auto) |") == 4
+    assert summary.count(f"- precision fp32: {why}") == 1
+
+
 def test_an_empty_folder_is_a_clear_error(tmp_path: Path) -> None:
     with pytest.raises(ReportError, match="no trial folders"):
         load([tmp_path])

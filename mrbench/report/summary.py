@@ -11,7 +11,7 @@ import pandas as pd
 from scipy.stats import spearmanr
 
 from mrbench.report import figures, retests, stages, variants
-from mrbench.report.aggregate import Condition, Experiment
+from mrbench.report.aggregate import Condition, Experiment, TrialData
 from mrbench.report.settings import settings
 from mrbench.report.stats import (
     detectable_difference,
@@ -65,6 +65,14 @@ def _get(config: dict[str, Any], dotted: str) -> Any:
     for part in dotted.split("."):
         node = node.get(part) if isinstance(node, dict) else None
     return node
+
+
+def _precision(trial: TrialData) -> str:
+    """The precision a trial ran in (meta.json) and, where it differs, what its config asked
+    for: `agent.precision=auto` decides per machine."""
+    asked = _get(trial.config, "agent.precision")
+    ran = trial.meta.get("precision") or asked or "?"
+    return f"{ran} (asked: {asked})" if asked and asked != ran else str(ran)
 
 
 def _values(exp: Experiment, key: str) -> str:
@@ -266,14 +274,18 @@ def write(
     lines += ["", "## Where the trials ran", ""]
     lines += ["| trial | CPU | AVX-512 BF16 | AMX | precision | device | commit |"]
     lines += ["|---|---|---|---|---|---|---|"]
+    reasons: dict[str, None] = {}
     for t in exp.trials:
         cpu = t.meta.get("cpu") or {}
         flag = {True: "yes", False: "no", None: "?"}
         lines.append(
             f"| {t.name} | {cpu.get('model', '?')} | {flag[cpu.get('avx512_bf16')]} | "
-            f"{flag[cpu.get('amx_bf16')]} | {_get(t.config, 'agent.precision')} | "
+            f"{flag[cpu.get('amx_bf16')]} | {_precision(t)} | "
             f"{t.meta.get('device', '?')} | {str((t.meta.get('git') or {}).get('commit'))[:7]} |"
         )
+        if t.meta.get("precision_reason"):
+            reasons[f"{t.meta['precision']}: {t.meta['precision_reason']}"] = None
+    lines += ["", *(f"- precision {r}" for r in reasons)] if reasons else []
     lines += ["", "## Report settings (conf/report/paper.yaml)", ""]
     lines += [f"- `{k}`: {v}" for k, v in vars(settings()).items()]
     lines += [
