@@ -23,6 +23,7 @@ from mrbench.report.aggregate import Condition, Experiment, TrialData
 from mrbench.report.settings import settings
 from mrbench.report.stats import mean_band
 from mrbench.sim.arena import Arena
+from mrbench.store.runs import traced
 from mrbench.view.palette import ROBOT_COLOURS
 from mrbench.view.picture import draw_corridor
 
@@ -216,9 +217,9 @@ def overtakes(exp: Experiment, out: Path) -> pd.DataFrame:
 def _traces(exp: Experiment) -> list[tuple[TrialData, int, dict[str, Any]]]:
     found = []
     for t in exp.trials:
-        for path in sorted((t.path / "trajectories").glob("eval-*.npz")):
+        for k, path in traced(t.path).items():
             with np.load(path) as data:
-                found.append((t, int(path.stem.split("-")[1]), {k: data[k] for k in data.files}))
+                found.append((t, k, {key: data[key] for key in data.files}))
     return found
 
 

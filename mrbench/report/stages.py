@@ -23,6 +23,7 @@ from mrbench.report.aggregate import Condition, Experiment, TrialData
 from mrbench.report.settings import settings
 from mrbench.report.stats import mean_band
 from mrbench.sim.arena import Arena
+from mrbench.store.runs import traced
 
 
 def band(values: list[float]) -> str:
@@ -315,7 +316,7 @@ def test_run_way(trial: TrialData) -> str:
     (`trajectories/eval-*.npz`; "–" where none was traced), slowest robot first."""
     agents = _agents(trial)
     arena = Arena.from_config(OmegaConf.create(trial.config["arena"]))
-    for path in sorted((trial.path / "trajectories").glob("eval-*.npz"), reverse=True):
+    for path in reversed(traced(trial.path).values()):
         with np.load(path) as trace:
             names = [str(a) for a in trace["agents"]]
             if sorted(names) != sorted(agents):

@@ -11,10 +11,10 @@ from pathlib import Path
 from typing import Final
 
 from mrbench.errors import ConfigError
-from mrbench.store.runs import RETEST_DIR, atomic_write, complete, trial_folders
+from mrbench.store.runs import RETEST_DIR, TRACES, atomic_write, complete, trial_folders
 
 FILES: Final = ("config.yaml", "overrides.yaml", "meta.json", "train.csv", "eval.csv")
-FOLDERS: Final = ("trajectories", RETEST_DIR)
+FOLDERS: Final = (TRACES, RETEST_DIR)
 
 
 def _same(src: Path, dst: Path) -> bool:

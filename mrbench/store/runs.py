@@ -88,7 +88,18 @@ def stored_config(cfg: DictConfig) -> dict[str, Any]:
 
 RETEST_DIR: Final = "retest"  # a trial folder's `mrbench retest` tables
 RECORDING: Final = "recording.rrd"  # a trial folder's rerun recording (mrbench/view/record.py)
+TRACES: Final = "trajectories"  # a trial folder's traced evaluations, one eval-<k>.npz each
 AS_RUN: Final = "as-run"  # the table of a retest without overrides
+
+
+def trace_path(folder: Path, k: int) -> Path:
+    """Where a trial folder keeps traced evaluation k."""
+    return folder / TRACES / f"eval-{k:04d}.npz"
+
+
+def traced(folder: Path) -> dict[int, Path]:
+    """A trial folder's traced evaluations by number, in order."""
+    return {int(p.stem.split("-")[1]): p for p in sorted((folder / TRACES).glob("eval-*.npz"))}
 
 
 def retest_name(overrides: list[str]) -> str:
@@ -349,7 +360,7 @@ class TrialFolder:
             hit_agent=np.array([h[2] for h in hits], np.int64),
             hit_kind=np.array([h[3] for h in hits], dtype="U5"),
         )
-        path = self.path / "trajectories" / f"eval-{k:04d}.npz"
+        path = trace_path(self.path, k)
         atomic_write(path, buffer.getvalue())
         return path
 

@@ -24,7 +24,7 @@ from omegaconf import DictConfig
 
 from mrbench.sim.arena import Arena, Box
 from mrbench.sim.kinematics import sensor_angles
-from mrbench.store.runs import RECORDING
+from mrbench.store.runs import RECORDING, traced
 from mrbench.view.palette import robot_rgb
 
 APP_ID: Final = "mrbench"
@@ -275,12 +275,13 @@ def save_blueprint(path: Path, agents: list[str], test_run: str | None = None) -
 
 def longest_traced_run(folder: Path) -> str | None:
     """`eval/<k>/run_<j>`: the longest test run of the trial's last traced evaluation."""
-    traces = sorted((folder / "trajectories").glob("eval-*.npz"))
+    traces = traced(folder)
     if not traces:
         return None
-    with np.load(traces[-1]) as data:
+    k, path = max(traces.items())
+    with np.load(path) as data:
         j = int(np.argmax(data["steps"]))
-    return f"eval/{int(traces[-1].stem.split('-')[1])}/run_{j}"
+    return f"eval/{k}/run_{j}"
 
 
 def disable_analytics() -> None:

@@ -12,6 +12,7 @@ import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from mrbench.errors import ConfigError
+from mrbench.store.runs import trace_path, traced
 
 
 @dataclass
@@ -26,20 +27,16 @@ class TestRun:
     hits: list[tuple[int, int, str]]  # (step, robot index, wall/robot)
 
 
-def traced_evaluations(run_dir: Path) -> list[int]:
-    return sorted(int(p.stem.split("-")[1]) for p in (run_dir / "trajectories").glob("eval-*.npz"))
-
-
 def load_run(run_dir: Path, evaluation: int | None = None, run: int | None = None) -> TestRun:
     """Test run `run` (default: the longest) of traced evaluation `evaluation` (default:
     the last traced one) of the trial in `run_dir`."""
-    traced = traced_evaluations(run_dir)
-    if not (run_dir / "config.yaml").is_file() or not traced:
+    evaluations = list(traced(run_dir))
+    if not (run_dir / "config.yaml").is_file() or not evaluations:
         raise ConfigError(f"RUN_DIR {run_dir}: no traced evaluation (trajectories/eval-*.npz)")
-    k = traced[-1] if evaluation is None else evaluation
-    if k not in traced:
-        raise ConfigError(f"--eval {k}: not traced in {run_dir}; one of {traced}")
-    trace = np.load(run_dir / "trajectories" / f"eval-{k:04d}.npz")
+    k = evaluations[-1] if evaluation is None else evaluation
+    if k not in evaluations:
+        raise ConfigError(f"--eval {k}: not traced in {run_dir}; one of {evaluations}")
+    trace = np.load(trace_path(run_dir, k))
     steps = trace["steps"]
     j = int(np.argmax(steps)) if run is None else run
     if not 0 <= j < len(steps):
