@@ -14,10 +14,12 @@ def test_the_eta_weighs_the_updates_to_come_and_the_evaluations() -> None:
     updates = np.concatenate([np.zeros(51), np.arange(1, 51)])
     p = Progress("t", 100, 1.0, updates=updates, evaluations=[25, 50, 75, 100])
     p.start, p.start_steps, p.timing = 0.0, 0, True
-    p.eval_seconds, p.evals_timed = 4.0, 2  # two evaluations took 4 s
-    # at step 50 after 9 s, 4 of them evaluating: 50 steps × 0.1 = 5 units in 5 s
+    p.eval_times = [1.0, 1.0, 2.0, 3.0]  # four evaluations, the later ones longer: 7 s
+    p.eval_seconds = 7.0
+    # at step 50 after 12 s, 7 of them evaluating: 50 steps × 0.1 = 5 units in 5 s; the two
+    # evaluations to come at the mean of the last three (2 s), not of all four (1.75 s)
     work_left = 50 + STEP_WEIGHT * 50
-    assert abs(p.eta(50, 9.0) - (work_left / 1.0 + 2 * 2.0)) < 1e-9
+    assert abs(p.eta(50, 12.0) - (work_left / 1.0 + 2 * 2.0)) < 1e-9
     plain = Progress("t", 100, 1.0)
     plain.start, plain.start_steps = 0.0, 0
     assert abs(plain.eta(50, 5.0) - 5.0) < 1e-9  # without a schedule: steps at the step rate

@@ -23,6 +23,11 @@ EXIT_CODES: Final = {"failed": 1, "refused": 2, "busy": 3, "interrupted": 130}
 
 # An environment step's cost in updates, for the ETA only (bench: ≈ 4.5 against ≈ 42 ms).
 STEP_WEIGHT: Final[float] = 0.1
+# Evaluations to come are priced at the mean of this many last ones: test runs lengthen as
+# the robots learn. Replayed on the 20 archived trials' eval.csv (an evaluation's cost taken
+# as its test-run steps), the evaluations left were underestimated by a median 53 % at the
+# mean of all so far, 23 % at the mean of the last 3 (10th–90th percentile −76 … +9 %).
+RECENT_EVALS: Final[int] = 3
 
 
 class Progress:
@@ -31,7 +36,7 @@ class Progress:
     The ETA is not a plain step rate: the warm-up and the solo stage are cheap, later steps
     carry up to one update per robot. It divides the work left (updates to come, from the
     trial's `updates` schedule, plus STEP_WEIGHT per step) by the work rate so far, and adds
-    the evaluations to come at the mean time the evaluations so far took."""
+    the evaluations to come at the mean time the last RECENT_EVALS evaluations took."""
 
     def __init__(
         self,
@@ -50,7 +55,8 @@ class Progress:
         self.timing = False  # the clock starts at the first step, after the world is built
         self.updates = updates  # (total + 1,) cumulative updates, or None: a plain rate
         self.evaluations = sorted(evaluations or [])
-        self.eval_seconds, self.evals_timed = 0.0, 0
+        self.eval_seconds = 0.0  # all evaluations so far
+        self.eval_times: list[float] = []  # each evaluation's seconds
         self.step_time = self.start
         self.note = note  # printed once, before the first progress line
 
@@ -58,8 +64,8 @@ class Progress:
         """An evaluation just ended: the time since the last step was spent on it."""
         now = time.monotonic()
         if self.timing:
-            self.eval_seconds += now - self.step_time
-            self.evals_timed += 1
+            self.eval_times.append(now - self.step_time)
+            self.eval_seconds += self.eval_times[-1]
 
     def _work(self, steps: int) -> float:
         """Work done by `steps`, in updates; without a schedule, in steps."""
@@ -74,9 +80,10 @@ class Progress:
         if rate <= 0:
             return float("inf")
         left = (self._work(self.total) - self._work(steps)) / rate
-        if self.evals_timed:
+        if self.eval_times:
+            recent = self.eval_times[-RECENT_EVALS:]
             to_come = sum(1 for s in self.evaluations if s > steps)
-            left += to_come * self.eval_seconds / self.evals_timed
+            left += to_come * sum(recent) / len(recent)
         return left
 
     def update(self, steps: int) -> None:
