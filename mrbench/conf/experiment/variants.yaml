@@ -3,6 +3,9 @@
 # paper experiment. Their trials go into the paper experiment's folder as two more
 # conditions, so `mrbench report` draws and tabulates them beside none and slow_first:
 #   mrbench run +experiment=variants
+# The archive (results/) has the ε-restarted reading on seeds 5-8 as well, run in session 15
+# to test its lead in the final networks' retests (it did not hold on 8 seeds: README):
+#   mrbench run +experiment=variants 'seed=range(5,9)' curriculum=slow_first_eps
 run:
   experiment: curriculum
 

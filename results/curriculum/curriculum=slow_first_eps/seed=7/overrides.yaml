@@ -1,0 +1,3 @@
+- seed=7
+- curriculum=slow_first_eps
+- +experiment=variants

@@ -1,0 +1,3 @@
+- seed=8
+- curriculum=slow_first_eps
+- +experiment=variants
