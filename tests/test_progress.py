@@ -15,7 +15,6 @@ def test_the_eta_weighs_the_updates_to_come_and_the_evaluations() -> None:
     p = Progress("t", 100, 1.0, updates=updates, evaluations=[25, 50, 75, 100])
     p.start, p.start_steps, p.timing = 0.0, 0, True
     p.eval_times = [1.0, 1.0, 2.0, 3.0]  # four evaluations, the later ones longer: 7 s
-    p.eval_seconds = 7.0
     # at step 50 after 12 s, 7 of them evaluating: 50 steps × 0.1 = 5 units in 5 s; the two
     # evaluations to come at the mean of the last three (2 s), not of all four (1.75 s)
     work_left = 50 + STEP_WEIGHT * 50

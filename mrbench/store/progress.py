@@ -55,7 +55,6 @@ class Progress:
         self.timing = False  # the clock starts at the first step, after the world is built
         self.updates = updates  # (total + 1,) cumulative updates, or None: a plain rate
         self.evaluations = sorted(evaluations or [])
-        self.eval_seconds = 0.0  # all evaluations so far
         self.eval_times: list[float] = []  # each evaluation's seconds
         self.step_time = self.start
         self.note = note  # printed once, before the first progress line
@@ -65,7 +64,6 @@ class Progress:
         now = time.monotonic()
         if self.timing:
             self.eval_times.append(now - self.step_time)
-            self.eval_seconds += self.eval_times[-1]
 
     def _work(self, steps: int) -> float:
         """Work done by `steps`, in updates; without a schedule, in steps."""
@@ -75,7 +73,7 @@ class Progress:
 
     def eta(self, steps: int, now: float) -> float:
         """Seconds left: the work to come at the rate so far, and the evaluations to come."""
-        busy = max(now - self.start - self.eval_seconds, 1e-9)
+        busy = max(now - self.start - sum(self.eval_times), 1e-9)
         rate = (self._work(steps) - self._work(self.start_steps)) / busy
         if rate <= 0:
             return float("inf")
