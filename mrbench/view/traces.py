@@ -12,7 +12,7 @@ import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from mrbench.errors import ConfigError
-from mrbench.store.runs import trace_path, traced
+from mrbench.store.runs import traced
 
 
 @dataclass
@@ -30,13 +30,14 @@ class TestRun:
 def load_run(run_dir: Path, evaluation: int | None = None, run: int | None = None) -> TestRun:
     """Test run `run` (default: the longest) of traced evaluation `evaluation` (default:
     the last traced one) of the trial in `run_dir`."""
-    evaluations = list(traced(run_dir))
+    found = traced(run_dir)
+    evaluations = list(found)
     if not (run_dir / "config.yaml").is_file() or not evaluations:
         raise ConfigError(f"RUN_DIR {run_dir}: no traced evaluation (trajectories/eval-*.npz)")
     k = evaluations[-1] if evaluation is None else evaluation
     if k not in evaluations:
         raise ConfigError(f"--eval {k}: not traced in {run_dir}; one of {evaluations}")
-    trace = np.load(trace_path(run_dir, k))
+    trace = np.load(found[k])
     steps = trace["steps"]
     j = int(np.argmax(steps)) if run is None else run
     if not 0 <= j < len(steps):
