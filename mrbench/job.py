@@ -18,6 +18,7 @@ from omegaconf import DictConfig
 from mrbench.bench.peak import PeakProbe, peak_dtypes
 from mrbench.config import ConfigError
 from mrbench.machine import choose_precision, cpu_info
+from mrbench.stop import Interrupt, handle, leave_if_a_worker
 from mrbench.store.progress import Progress
 from mrbench.store.runs import (
     Busy,
@@ -46,6 +47,7 @@ class StoreHook(trial_lib.Hook):
     ) -> None:
         self.folder, self.cfg, self.progress, self.recorder = folder, cfg, progress, recorder
         self.probe = probe
+        self.interrupt = Interrupt()  # `execute` makes it the SIGTERM and SIGINT handler
 
     def on_stage(self, trial: trial_lib.Trial) -> None:
         if self.recorder is not None and trial.stage_step == 0:  # not again on a resume
@@ -54,6 +56,7 @@ class StoreHook(trial_lib.Hook):
             )
 
     def on_step(self, trial: trial_lib.Trial, actions: dict, infos: dict) -> None:
+        self.interrupt.check()
         self.progress.update(trial.env_step)
         if self.probe is not None and trial.env_step % self.probe.every == 0:
             self.probe()
@@ -147,7 +150,8 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
             probe = _probe(cfg, folder.meta() if state else {}, precision)
             hook = StoreHook(folder, cfg, progress, recorder, probe)
             main_thread = threading.current_thread() is threading.main_thread()
-            previous = signal.signal(signal.SIGTERM, _interrupt) if main_thread else None
+            signums = (signal.SIGTERM, signal.SIGINT) if main_thread else ()
+            previous = handle(signums, hook.interrupt)
             try:
                 outcome = trial_lib.run(cfg, hook, resume=state)
             except Exception as err:
@@ -158,10 +162,11 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
                 return result | {"error": error, "wall_s": time.monotonic() - started}
             except KeyboardInterrupt:
                 folder.write_meta(status="interrupted", ended=now())
+                leave_if_a_worker(hook.interrupt.signum)
                 raise
             finally:
-                if main_thread:
-                    signal.signal(signal.SIGTERM, previous)
+                for signum, handler in previous.items():
+                    signal.signal(signum, handler)
             folder.write_tables(outcome.train.to_dict("records"), outcome.evals.to_dict("records"))
             folder.finish(outcome.learners)
             if recorder is not None:
@@ -195,10 +200,6 @@ def _summary(folder: TrialFolder, result: dict[str, Any]) -> dict[str, Any]:
     if len(train):
         result["last_collisions"] = int(train.iloc[-1]["wall"] + train.iloc[-1]["robot"])
     return result
-
-
-def _interrupt(signum: int, frame: Any) -> None:
-    raise KeyboardInterrupt(f"signal {signum}")
 
 
 def _warn(message: str) -> None:

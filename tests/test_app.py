@@ -278,6 +278,80 @@ def test_sigterm_marks_the_trial_interrupted_and_ls_tells_live_from_dead(tmp_pat
     assert f"interrupted (resumes at step {TrialFolder(folder).resume_step():,})" in dead
 
 
+def _alive(pid: int) -> bool:
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads processes from /proc")
+def test_sigterm_to_a_sweep_stops_its_running_trials_and_leaves_no_worker_training(
+    tmp_path: Path,
+) -> None:
+    # `kill PID` of `mrbench run -m`: its joblib workers once trained on, orphaned, and one
+    # then took the sweep's next trial
+    runs = tmp_path / "runs"
+    command = [sys.executable, "-m", "mrbench.cli", "run", "-m", *TINY, "train.steps=20000"]
+    proc = subprocess.Popen(
+        [*command, f"run.dir={runs}"],
+        cwd=tmp_path,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        deadline = time.monotonic() + 120
+        while (
+            time.monotonic() < deadline and len(list(runs.glob("tiny/*/*/checkpoints/ckpt-*"))) < 2
+        ):
+            time.sleep(0.05)
+        proc.send_signal(signal.SIGTERM)  # to the command alone, not to its group
+        assert proc.wait(timeout=60) == 130
+    finally:
+        proc.kill()
+    metas = {
+        f.parent.name + f.parent.parent.name: TrialFolder(f.parent).meta()
+        for f in runs.glob("tiny/*/*/meta.json")
+    }
+    assert len(metas) == 2 and {m["status"] for m in metas.values()} == {"interrupted"}
+    pids = {m["pid"] for m in metas.values()}
+    assert len(pids) == 2 and not [pid for pid in pids if _alive(pid)]  # both workers gone
+
+
+def test_a_sigterm_whose_exception_a_finalizer_dropped_still_stops_the_trial(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # rerun's RecordingStream.__del__ flushes: a handler that runs inside it raises into a
+    # finalizer, where Python drops the exception; the trial must stop at its next step
+    from mrbench.job import execute
+    from mrbench.store.progress import Progress
+
+    dropped: list[type[BaseException]] = []
+    monkeypatch.setattr(sys, "unraisablehook", lambda u: dropped.append(u.exc_type))
+
+    class SignalledInItsFinalizer:
+        def __del__(self) -> None:
+            os.kill(os.getpid(), signal.SIGTERM)
+            for _ in range(1000):  # a backward jump, where CPython runs a pending handler
+                pass
+
+    update = Progress.update
+
+    def update_and_signal_at_step_5(self: Progress, step: int) -> None:
+        if step == 5:
+            SignalledInItsFinalizer()  # dropped at once: its finalizer runs here
+        update(self, step)
+
+    monkeypatch.setattr(Progress, "update", update_and_signal_at_step_5)
+    cfg = compose([*TINY, f"run.dir={tmp_path}"])
+    with pytest.raises(KeyboardInterrupt):
+        execute(cfg, [])
+    assert dropped == [KeyboardInterrupt]  # the handler's own exception was lost
+    (folder,) = tmp_path.glob("tiny/*/seed=0")
+    assert TrialFolder(folder).meta()["status"] == "interrupted"
+    assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL  # put back
+
+
 def test_a_complete_trial_with_an_unreadable_meta_is_refused_not_retrained(
     store: Path, tmp_path: Path
 ) -> None:

@@ -1,0 +1,109 @@
+"""How a run stops on a signal: a trial marks itself interrupted, and no process trains on.
+
+SIGTERM (`kill`, a scheduler) and Ctrl-C end the trials that are running, each writing
+`interrupted` into its meta.json so `mrbench ls` shows it and a second run resumes it from
+its last checkpoint. `mrbench run` passes SIGTERM to the worker processes of its sweep;
+a worker whose trial was stopped leaves rather than take the sweep's next trial.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import signal
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+COMMAND_PID = "MRBENCH_COMMAND_PID"  # `mrbench run` sets it: which process is the command
+
+
+class Interrupt:
+    """SIGTERM or SIGINT during a trial: KeyboardInterrupt at once, and again at the trial's
+    next step where the first one was lost.
+
+    A handler runs wherever the main thread is, and an exception raised inside a finalizer
+    is printed ("Exception ignored in …") and dropped. rerun's `RecordingStream.__del__`
+    flushes: of 200 SIGTERMs sent while streams were opened, logged to and closed in a
+    loop, 36 were lost that way. A trial sent one right after a checkpoint (where its
+    recording's stream is closed and the next opened) ran on in 1 of 132 tries beside a busy
+    core, and once in CI (tests/test_app.py).
+    """
+
+    def __init__(self) -> None:
+        self.signum: int | None = None
+
+    def __call__(self, signum: int, frame: Any) -> None:
+        if self.signum is not None:  # a second one (a group's and its parent's): stopping
+            return  # already, and raising now could cut the write of "interrupted"
+        self.signum = signum
+        raise KeyboardInterrupt(f"signal {signum}")
+
+    def check(self) -> None:
+        """Raise where a signal came and its exception did not reach the trial."""
+        if self.signum is not None:
+            raise KeyboardInterrupt(f"signal {self.signum}")
+
+
+def handle(signums: tuple[int, ...], handler: Any) -> dict[int, Any]:
+    """Install `handler` for each signal Python would turn into KeyboardInterrupt anyway
+    (SIGTERM; SIGINT where it has Python's default handler, not where a launcher ignores
+    it); the handlers replaced, to put back."""
+    previous = {}
+    for signum in signums:
+        current = signal.getsignal(signum)
+        if signum == signal.SIGTERM or current is signal.default_int_handler:
+            previous[signum] = signal.signal(signum, handler)
+    return previous
+
+
+def leave_if_a_worker(signum: int | None) -> None:
+    """A launcher's worker process (joblib's, not `mrbench run`'s own) whose trial a signal
+    stopped exits here. Otherwise it hands the interrupt back and takes the sweep's next
+    trial: measured, after SIGTERM to the whole group or to `mrbench run` alone, a worker
+    trained the next trial on, orphaned, minutes after its parent had gone."""
+    if signum is None or os.environ.get(COMMAND_PID, str(os.getpid())) == str(os.getpid()):
+        return
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(128 + signum)
+
+
+def stop_with_the_workers(signum: int, frame: object) -> None:
+    """SIGTERM to `mrbench run` (`kill PID`): pass it to the worker processes of its sweep,
+    wait until they have marked their trials interrupted and gone, then stop as Ctrl-C
+    stops it. Without it the workers trained on, orphaned (`leave_if_a_worker`)."""
+    signal.signal(signum, signal.SIG_IGN)  # once: a scheduler may send it to every process
+    children = _children(signum)
+    for pid in children:
+        with contextlib.suppress(ProcessLookupError):
+            os.kill(pid, signum)
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline and any(_alive(pid) for pid in children):
+        time.sleep(0.05)
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
+def _children(signum: int) -> list[int]:
+    """This process's child processes that do not ignore `signum` (Linux's /proc; none
+    found elsewhere): the resource trackers of joblib and multiprocessing ignore SIGTERM."""
+    me, found = str(os.getpid()), []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        with contextlib.suppress(OSError, IndexError, ValueError):
+            fields = stat.read_text().rsplit(")", 1)[1].split()  # after "(comm)"
+            if fields[1] != me:
+                continue
+            status = (stat.parent / "status").read_text()
+            ignored = int(status.split("SigIgn:")[1].split()[0], 16)
+            if not ignored >> (signum - 1) & 1:
+                found.append(int(stat.parent.name))
+    return found
+
+
+def _alive(pid: int) -> bool:
+    """Running, not a zombie waiting to be reaped."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except (OSError, IndexError):
+        return False
