@@ -56,10 +56,9 @@ def run(ctx: typer.Context) -> None:
         print(text)
         return
     from mrbench.app import main as hydra_main  # torch, the simulator: only to run trials
-
-    sys.argv = ["mrbench run", *args]
     from mrbench.stop import COMMAND_PID, stop_with_the_workers
 
+    sys.argv = ["mrbench run", *args]
     os.environ[COMMAND_PID] = str(os.getpid())  # a trial in another process is a worker's
     signal.signal(signal.SIGTERM, stop_with_the_workers)
     hydra_main()
