@@ -309,12 +309,9 @@ def test_sigterm_to_a_sweep_stops_its_running_trials_and_leaves_no_worker_traini
         assert proc.wait(timeout=60) == 130
     finally:
         proc.kill()
-    metas = {
-        f.parent.name + f.parent.parent.name: TrialFolder(f.parent).meta()
-        for f in runs.glob("tiny/*/*/meta.json")
-    }
-    assert len(metas) == 2 and {m["status"] for m in metas.values()} == {"interrupted"}
-    pids = {m["pid"] for m in metas.values()}
+    metas = [TrialFolder(f.parent).meta() for f in runs.glob("tiny/*/*/meta.json")]
+    assert len(metas) == 2 and {m["status"] for m in metas} == {"interrupted"}
+    pids = {m["pid"] for m in metas}
     assert len(pids) == 2 and not [pid for pid in pids if _alive(pid)]  # both workers gone
 
 
@@ -324,8 +321,10 @@ def test_a_sigterm_whose_exception_a_finalizer_dropped_still_stops_the_trial(
     # rerun's RecordingStream.__del__ flushes: a handler that runs inside it raises into a
     # finalizer, where Python drops the exception; the trial must stop at its next step
     from mrbench.job import execute
+    from mrbench.stop import COMMAND_PID
     from mrbench.store.progress import Progress
 
+    monkeypatch.delenv(COMMAND_PID, raising=False)  # this process is the command, no worker
     dropped: list[type[BaseException]] = []
     monkeypatch.setattr(sys, "unraisablehook", lambda u: dropped.append(u.exc_type))
 
