@@ -89,21 +89,25 @@ def _children(signum: int) -> list[int]:
     """This process's child processes that do not ignore `signum` (Linux's /proc; none
     found elsewhere): the resource trackers of joblib and multiprocessing ignore SIGTERM."""
     me, found = str(os.getpid()), []
-    for stat in Path("/proc").glob("[0-9]*/stat"):
+    for proc in Path("/proc").glob("[0-9]*"):
         with contextlib.suppress(OSError, IndexError, ValueError):
-            fields = stat.read_text().rsplit(")", 1)[1].split()  # after "(comm)"
-            if fields[1] != me:
+            if _stat(proc)[1] != me:
                 continue
-            status = (stat.parent / "status").read_text()
+            status = (proc / "status").read_text()
             ignored = int(status.split("SigIgn:")[1].split()[0], 16)
             if not ignored >> (signum - 1) & 1:
-                found.append(int(stat.parent.name))
+                found.append(int(proc.name))
     return found
 
 
 def _alive(pid: int) -> bool:
     """Running, not a zombie waiting to be reaped."""
     try:
-        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+        return _stat(Path(f"/proc/{pid}"))[0] != "Z"
     except (OSError, IndexError):
         return False
+
+
+def _stat(proc: Path) -> list[str]:
+    """/proc/PID/stat's fields after "(comm)": state, parent's pid, …"""
+    return (proc / "stat").read_text().rsplit(")", 1)[1].split()
