@@ -21,6 +21,7 @@ from omegaconf.errors import OmegaConfBaseException
 
 from mrbench.errors import ConfigError
 from mrbench.sim.arena import HEADINGS, START_POINTS
+from mrbench.sim.rules import CONTACTS, ISLAND_PIXEL, RESTART_TURNS
 from mrbench.trial.curriculum import HAND_OVER, stages
 
 CONF_DIR: Final[Path] = Path(__file__).resolve().parent / "conf"  # shipped in the wheel
@@ -57,6 +58,7 @@ class SensorsCfg:
 class RestartCfg:
     backup: float = MISSING
     rotate_deg: float = MISSING
+    turn: str = RESTART_TURNS[0]  # trials stored before the key turned toward the road
 
 
 @dataclass
@@ -68,6 +70,7 @@ class RobotsCfg:
     noise: NoiseCfg = field(default_factory=NoiseCfg)
     sensors: SensorsCfg = field(default_factory=SensorsCfg)
     restart: RestartCfg = field(default_factory=RestartCfg)
+    contact: str = CONTACTS[0]  # trials stored before the key charged both robots
 
 
 @dataclass
@@ -90,6 +93,7 @@ class CameraPixelsCfg:
     road: int = MISSING
     robot: int = MISSING
     other: int = MISSING
+    island: int = ISLAND_PIXEL  # the raw image's island walls; `other` in the DQN's input
 
 
 @dataclass
@@ -127,6 +131,7 @@ class NetworkCfg:
     kernel: int = MISSING
     pool: int = MISSING
     hidden: int = MISSING
+    cover_all: bool = False  # trials stored before the key pooled with floor
 
 
 @dataclass
@@ -415,6 +420,9 @@ def _check_robots(robots: Any) -> None:
     _require(robots.sensors.count >= 1, "robots.sensors.count", robots.sensors.count, ">= 1")
     _positive(robots.sensors, "robots.sensors", "range")
     _require(robots.restart.backup >= 0, "robots.restart.backup", robots.restart.backup, ">= 0")
+    turn = robots.restart.turn
+    _require(turn in RESTART_TURNS, "robots.restart.turn", turn, f"one of {RESTART_TURNS}")
+    _require(robots.contact in CONTACTS, "robots.contact", robots.contact, f"one of {CONTACTS}")
 
 
 def _check_reward(reward: Any, n_actions: int) -> None:
@@ -437,9 +445,16 @@ def _check_camera(camera: Any) -> None:
     _positive(camera, "camera", "width", "height", "mount_height", "near", "far")
     _require(0 < camera.hfov_deg < 180, "camera.hfov_deg", camera.hfov_deg, "in (0, 180)")
     _require(camera.mount_gap > 0, "camera.mount_gap", camera.mount_gap, "> 0 (outside the body)")
-    for key in ("road", "robot", "other"):
+    for key in ("road", "robot", "other", "island"):
         value = camera.pixels[key]
         _require(0 <= value <= 255, f"camera.pixels.{key}", value, "in [0, 255]")
+    px = camera.pixels
+    _require(
+        px.island not in (px.road, px.robot, px.other),
+        "camera.pixels.island",
+        px.island,
+        f"a value other than road, robot and other ({px.road}, {px.robot}, {px.other})",
+    )
 
 
 def _check_test(test: Any) -> None:

@@ -15,7 +15,7 @@ def test_defaults_are_the_papers() -> None:
     assert dict(cfg.robots.agents) == {"slow": 0.5, "fast_1": 1.0, "fast_2": 1.0}
     assert (cfg.robots.diameter, cfg.robots.height) == (0.22, 0.34)
     assert (cfg.camera.width, cfg.camera.height, cfg.camera.hfov_deg) == (48, 27, 120.0)
-    assert dict(cfg.camera.pixels) == {"road": 255, "robot": 127, "other": 0}
+    assert dict(cfg.camera.pixels) == {"road": 255, "robot": 127, "other": 0, "island": 63}
     assert list(cfg.reward.far_by_action) == [15, 10, 5, 10, 10]
     assert cfg.reward.collision == -20
     assert (cfg.reward.profit_sharing.k, cfg.reward.profit_sharing.beta) == (5, 0.7)

@@ -7,6 +7,7 @@ defaults:
   - camera: raycast    # camera=pybullet: the reference renderer (≥ 99.5 % the same pixels, 4–20× slower)
   - agent: dqn
   - curriculum: none
+  - world: first       # the rules the paper reads two ways (conf/world/, mrbench/sim/rules.py)
   - _self_
   - override hydra/launcher: joblib   # n_jobs -1: one trial process per core
 

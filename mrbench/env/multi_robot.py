@@ -94,6 +94,7 @@ class MultiRobotEnv(ParallelEnv):
         self._travelled = np.zeros(len(self.agents))
         obs = {a: np.stack([img, img]) for a, img in zip(self.agents, self._images, strict=True)}
         collisions: list[str | None] = [None] * len(self.agents)
+        self.world.contacts = []
         return obs, self._infos(collisions, self.world.sensors())
 
     def step(self, actions: dict[str, int]) -> tuple[dict, dict, dict, dict, dict]:
@@ -164,7 +165,17 @@ class MultiRobotEnv(ParallelEnv):
         self._arc = arc
 
     def _infos(self, collisions: list[str | None], sensors: np.ndarray) -> dict[str, dict]:
+        """Each robot's info. `collision` is what it is charged with (wall, robot or None);
+        `touched` the robots it met this step, `made` those of them it moved into."""
         far_distance = self.rewards.far_distance
+        names = self.agents
+        touched: list[list[str]] = [[] for _ in names]
+        made: list[list[str]] = [[] for _ in names]
+        for i, j, makers in self.world.contacts:
+            touched[i].append(names[j])
+            touched[j].append(names[i])
+            for k in makers:
+                made[k].append(names[j if k == i else i])
         return {
             agent: {
                 "pose": tuple(float(v) for v in self.world.poses[i]),
@@ -173,6 +184,8 @@ class MultiRobotEnv(ParallelEnv):
                 "far": is_far(sensors[i], far_distance),
                 "s": float(self._travelled[i]),
                 "arc": float(self._arc[i]),
+                "touched": tuple(touched[i]),
+                "made": tuple(made[i]),
             }
             for i, agent in enumerate(self.agents)
         }

@@ -60,6 +60,7 @@ class RaycastCamera:
         self.near, self.far = float(cfg.near), float(cfg.far)
         px = cfg.pixels  # uint8 arithmetic composes the image: wrap-around is intended
         self.other = np.uint8(px.other)
+        self.island = np.uint8(px.get("island", 63))
         self.robot_minus_other = np.uint8((int(px.robot) - int(px.other)) % 256)
         self.road_minus_other = np.uint8((int(px.road) - int(px.other)) % 256)
         pitch = math.radians(cfg.pitch_deg)
@@ -80,6 +81,12 @@ class RaycastCamera:
             t_floor = np.where(dz < 0, -mount / dz, np.inf)
             t_top = np.where(dz > 0, (robot_height - mount) / dz, np.inf)
         floor = np.isfinite(t_floor) & (t_floor <= self.far)  # the ray meets the floor in view
+        with np.errstate(divide="ignore"):
+            t_wall_top = np.where(dz > 0, (arena.wall_height - mount) / dz, np.inf)
+        # a wall is seen where the ray meets it before the floor, above its top and the far plane
+        self.t_wall_limit = torch.tensor(
+            np.minimum(np.minimum(t_floor, t_wall_top), self.far), dtype=torch.float32
+        )  # (P,)
         f32 = torch.float32
         self.dx, self.dy = torch.tensor(dx, dtype=f32), torch.tensor(dy, dtype=f32)
         self.dd = self.dx**2 + self.dy**2  # (P,) |d_xy|², the same at every yaw
@@ -102,9 +109,16 @@ class RaycastCamera:
         """Robot i's image. (N, 3) → (H, W) uint8."""
         return self.render(poses[i : i + 1], others_of(poses)[i : i + 1])[0]
 
-    def render(self, poses: np.ndarray, others: np.ndarray) -> np.ndarray:
+    def raw_views(self, worlds: np.ndarray, i: int) -> np.ndarray:
+        """Robot i's four-valued image in each of T arrangements of the world, in one call.
+        (T, N, 3) → (T, H, W) uint8, the island's walls `pixels.island`."""
+        worlds = np.asarray(worlds, np.float64)
+        return self.render(worlds[:, i], others_of(worlds)[:, i], raw=True)
+
+    def render(self, poses: np.ndarray, others: np.ndarray, raw: bool = False) -> np.ndarray:
         """Images of M robots. poses (M, 3) x, y, yaw; others (M, K, 2) the centres of the
-        robots each one can see (NaN for none) → (M, H, W) uint8, row 0 at the top.
+        robots each one can see (NaN for none) → (M, H, W) uint8, row 0 at the top; `raw`:
+        the island's walls `pixels.island` instead of `other`.
 
         Per-image scalars are computed in float64 numpy and sent to torch in one table; the
         per-pixel work is float32 arithmetic until the two final comparisons (torch's
@@ -149,6 +163,9 @@ class RaycastCamera:
         image = robot.view(np.uint8) * self.robot_minus_other
         image += road.view(np.uint8) * self.road_minus_other
         image += self.other
+        if raw:  # the island's walls: met before a robot, the floor, their top and far
+            wall = torch.minimum(self.t_wall_limit - t_island, t_robot - t_island).numpy() > 0
+            image[wall] = self.island
         return image.reshape(m, self.height, self.width)
 
     def _nearest_robot(self, ox: np.ndarray, oy: np.ndarray, cc: np.ndarray) -> Tensor:

@@ -21,6 +21,7 @@ from mrbench.sim.arena import Arena
 from mrbench.sim.bullet import p
 from mrbench.sim.camera import PybulletCamera
 from mrbench.sim.raycast import RaycastCamera, others_of
+from mrbench.sim.rules import CONTACTS, RESTART_TURNS
 
 WALL: Final = "wall"
 ROBOT: Final = "robot"
@@ -50,20 +51,27 @@ class World:
         self.sensor_angles = kinematics.sensor_angles(count)  # from the heading, CCW
         self.backup = float(robots.restart.backup)
         self.rotate = math.radians(robots.restart.rotate_deg)
+        self.turn = str(robots.restart.get("turn", RESTART_TURNS[0]))
+        self.contact = str(robots.get("contact", CONTACTS[0]))
         self.poses = np.zeros((len(self.agents), 3))  # (N, 3) x, y, yaw
+        # the last step's robot–robot contacts: (i, j, makers), i < j, makers ⊆ {i, j}
+        self.contacts: list[tuple[int, int, tuple[int, ...]]] = []
 
         self.client = p.connect(p.DIRECT)
-        road_ids, self.robot_ids = self._build()
+        road_ids, island_ids, self.robot_ids = self._build()
         values = camera.pixels
         self.road_value = int(values.road)
+        self.island_value = int(values.island)
         lut = np.full(p.getNumBodies(physicsClientId=self.client) + 1, values.other, np.uint8)
         lut[np.asarray(road_ids) + 1] = values.road
         lut[np.asarray(self.robot_ids) + 1] = values.robot
+        raw_lut = lut.copy()
+        raw_lut[np.asarray(island_ids) + 1] = values.island
         self.camera: PybulletCamera | RaycastCamera
         if camera.backend == "raycast":
             self.camera = RaycastCamera(camera, arena, self.radius, self.height)
         else:
-            self.camera = PybulletCamera(self.client, camera, self.radius, lut)
+            self.camera = PybulletCamera(self.client, camera, self.radius, lut, raw_lut)
 
     # --- construction --------------------------------------------------------------------
 
@@ -76,16 +84,21 @@ class World:
             p.GEOM_BOX, halfExtents=[hx, hy, hz], physicsClientId=self.client
         )
 
-    def _build(self) -> tuple[list[int], list[int]]:
+    def _build(self) -> tuple[list[int], list[int], list[int]]:
+        """Bodies: (road plates, the island's walls, robots)."""
         boxes, cylinders = self.arena.wall_shapes()
         h = self.arena.wall_height
+        bx, by = self.arena.island
+        island = []  # the island's walls: their centres lie inside it, the outer wall's outside
         for b in boxes:
-            self._body(self._box(b.hx, b.hy, h / 2), b.x, b.y, h / 2, b.yaw)
+            body = self._body(self._box(b.hx, b.hy, h / 2), b.x, b.y, h / 2, b.yaw)
+            if abs(b.x) <= bx and abs(b.y) <= by:
+                island.append(body)
         for c in cylinders:
             shape = p.createCollisionShape(
                 p.GEOM_CYLINDER, radius=c.radius, height=h, physicsClientId=self.client
             )
-            self._body(shape, c.x, c.y, h / 2)
+            island.append(self._body(shape, c.x, c.y, h / 2))
         road = [
             self._body(self._box(b.hx, b.hy, 0.005), b.x, b.y, -0.005, b.yaw)
             for b in self.arena.road_plates()
@@ -94,7 +107,7 @@ class World:
             p.GEOM_CYLINDER, radius=self.radius, height=self.height, physicsClientId=self.client
         )
         robots = [self._body(robot_shape, 0, 0, -10 * self.height) for _ in self.agents]
-        return road, robots
+        return road, island, robots
 
     def close(self) -> None:
         if self.client >= 0:
@@ -135,32 +148,66 @@ class World:
     def step(self, actions: np.ndarray, rng: np.random.Generator | None) -> list[str | None]:
         """Move every robot at once, undo the moves that collide; the collision of each.
 
-        A robot whose disc would overlap a wall collides with the wall; two whose discs
-        would overlap both collide with a robot. Undoing a move can put a robot back where
-        another one just moved, so the check repeats until no new collision appears.
+        A robot whose disc would overlap a wall collides with the wall. Two whose discs
+        would overlap make a contact (`self.contacts`), charged by `robots.contact`: to
+        both (`both`) or to the robot that moved into the other (`maker`, see `_makers`);
+        a charged robot's move is undone. Undoing a move can put a robot back where another
+        one just moved, so the check repeats until no new collision appears.
         """
         moves = kinematics.displacements(self.table, actions, self.speeds, rng, *self.noise)
         proposed = kinematics.apply(self.poses, moves)
         wall = self.arena.clearance(proposed[:, :2]) < self.radius  # (N,)
         hit: list[str | None] = [WALL if w else None for w in wall]
+        events: dict[tuple[int, int], set[int]] = {}  # (i, j), i < j → who moved into whom
         while True:
-            final = np.where(np.array([h is not None for h in hit])[:, None], self.poses, proposed)
+            undone = np.array([h is not None for h in hit])  # (N,)
+            final = np.where(undone[:, None], self.poses, proposed)
             gaps = np.linalg.norm(final[:, None, :2] - final[None, :, :2], axis=-1)
             np.fill_diagonal(gaps, np.inf)
-            touching = np.any(gaps < 2 * self.radius, axis=1)
-            new = [i for i, t in enumerate(touching) if t and hit[i] is None]
-            if not new:
+            pairs = [
+                (i, j)
+                for i, j in zip(*np.nonzero(np.triu(gaps < 2 * self.radius)), strict=True)
+                if not (undone[i] and undone[j])
+            ]
+            if not pairs:
                 break
-            for i in new:
-                hit[i] = ROBOT
+            for i, j in pairs:
+                makers = self._makers(int(i), int(j), final, undone)
+                events.setdefault((int(i), int(j)), set()).update(makers)
+                charged = makers if self.contact == "maker" else (int(i), int(j))
+                for k in charged:
+                    if hit[k] is None:
+                        hit[k] = ROBOT
+        self.contacts = [(i, j, tuple(sorted(m))) for (i, j), m in sorted(events.items())]
         self.poses = final
         for i in range(len(self.agents)):
             self._sync(i)
         return hit
 
+    def _makers(self, i: int, j: int, final: np.ndarray, undone: np.ndarray) -> tuple[int, ...]:
+        """Who of touching robots i and j moved into the other, from the poses before and
+        after the move: each whose move alone (the other where it stood) would touch it;
+        where neither alone would, each whose move closed on the other."""
+        before = self.poses[:, :2]
+        pair = (i, j)
+        alone = tuple(
+            k
+            for k, o in (pair, pair[::-1])
+            if np.linalg.norm(final[k, :2] - before[o]) < 2 * self.radius and not undone[k]
+        )
+        if alone:
+            return alone
+        closing = tuple(
+            k
+            for k, o in (pair, pair[::-1])
+            if not undone[k] and np.dot(final[k, :2] - before[k], before[o] - before[k]) > 0
+        )
+        return closing or tuple(k for k in pair if not undone[k])
+
     def restart(self, i: int) -> None:
-        """SPEC §2 restart: back up to `backup` m (less if that would collide), then turn
-        `rotate_deg` toward the half of the robot's own image that shows more road."""
+        """SPEC §2 restart: back up to `backup` m (less if that would collide), then rotate
+        (`robots.restart.turn`): `road`, `rotate_deg` toward the half of the robot's own
+        image that shows more road; `clockwise`, see `_clockwise_turn`."""
         x, y, yaw = self.poses[i]
         distances = np.arange(0.0, self.backup + BACKUP_STEP / 2, BACKUP_STEP)
         xy = np.stack([x - distances * math.cos(yaw), y - distances * math.sin(yaw)], axis=1)
@@ -169,13 +216,35 @@ class World:
         last = blocked[0] - 1 if len(blocked) else len(distances) - 1
         self.poses[i, :2] = xy[max(last, 0)]
         self._sync(i)
-        image = self.camera.image(self.poses, i)  # (H, W) uint8
-        half = image.shape[1] // 2
-        left = np.count_nonzero(image[:, :half] == self.road_value)
-        right = np.count_nonzero(image[:, image.shape[1] - half :] == self.road_value)
-        turn = self.rotate if left > right else -self.rotate  # ties turn clockwise, the way round
+        if self.turn == "clockwise":
+            turn = self._clockwise_turn(i)
+        else:
+            image = self.camera.image(self.poses, i)  # (H, W) uint8
+            half = image.shape[1] // 2
+            left = np.count_nonzero(image[:, :half] == self.road_value)
+            right = np.count_nonzero(image[:, image.shape[1] - half :] == self.road_value)
+            turn = self.rotate if left > right else -self.rotate  # ties turn clockwise
         self.poses[i, 2] = kinematics.wrap_angle(yaw + turn)
         self._sync(i)
+
+    def _clockwise_turn(self, i: int) -> float:
+        """The rotation, a multiple of `rotate_deg` (the smallest on a tie), whose image
+        would show the island's walls more on its right half than on its left and the
+        most road: heading clockwise, the island lies to the right (§4.1). Where no
+        rotation shows the island on the right, the one that shows it most so."""
+        steps = max(1, round(2 * math.pi / self.rotate))
+        turns = np.array([k * self.rotate for k in range(steps)])
+        turns = np.where(turns > math.pi + 1e-9, turns - 2 * math.pi, turns)  # (T,) rad
+        turns = turns[np.argsort(np.abs(turns) + 1e-6 * np.sign(turns), kind="stable")]  # cw first
+        candidates = np.repeat(self.poses[None], len(turns), axis=0)  # (T, N, 3)
+        candidates[:, i, 2] += turns
+        raw = self.camera.raw_views(candidates, i)  # (T, H, W) uint8, four-valued
+        island = raw == self.island_value  # (T, H, W) bool
+        half = island.shape[2] // 2
+        left, right = island[:, :, :half].sum((1, 2)), island[:, :, -half:].sum((1, 2))  # (T,)
+        road = (raw[:, : raw.shape[1] // 2] == self.road_value).sum((1, 2))  # (T,) far road
+        score = np.where((left == 0) & (right > 0), road, -1e9 + right - left)
+        return float(turns[int(np.argmax(score))])
 
     # --- sensing -------------------------------------------------------------------------
 

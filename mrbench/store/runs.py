@@ -31,6 +31,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from mrbench.machine import choose_precision, cpu_info
 from mrbench.sim.arena import HEADINGS
+from mrbench.sim.rules import CONTACTS, ISLAND_PIXEL, RESTART_TURNS
 from mrbench.trial.curriculum import HAND_OVER, Stage
 
 CHECKPOINTS_KEPT: Final[int] = 2
@@ -107,17 +108,32 @@ def retest_name(overrides: list[str]) -> str:
     return ",".join(sorted(overrides)) or AS_RUN
 
 
+_GAINED: Final = (  # (path, key, the value that keeps an older trial's world)
+    (("test",), "heading", HEADINGS[0]),
+    (("robots", "restart"), "turn", RESTART_TURNS[0]),
+    (("robots",), "contact", CONTACTS[0]),
+    (("camera", "pixels"), "island", ISLAND_PIXEL),
+    (("agent", "network"), "cover_all", False),
+    (("curriculum",), "hand_over", HAND_OVER[0]),
+)
+
+
 def upgrade(config: Any) -> Any:
     """A stored config as the schema reads it now: keys the schema gained after the trial
     ran get the value that keeps what it computed (curriculum.hand_over=last, each stage's
-    restart_epsilon=false, test.heading=clockwise), so its folder still resumes and pools
-    with newer trials."""
-    test = config.get("test") if isinstance(config, dict) else None
-    if isinstance(test, dict):
-        test.setdefault("heading", HEADINGS[0])
-    curriculum = config.get("curriculum") if isinstance(config, dict) else None
+    restart_epsilon=false, test.heading=clockwise, robots.restart.turn=road,
+    robots.contact=both, camera.pixels.island=63, agent.network.cover_all=false), so its
+    folder still resumes and pools with newer trials."""
+    if not isinstance(config, dict):
+        return config
+    for path, key, value in _GAINED:
+        node = config
+        for part in path:
+            node = node.get(part) if isinstance(node, dict) else None
+        if isinstance(node, dict):
+            node.setdefault(key, value)
+    curriculum = config.get("curriculum")
     if isinstance(curriculum, dict):
-        curriculum.setdefault("hand_over", HAND_OVER[0])
         for stage in curriculum.get("stages") or []:
             if isinstance(stage, dict):
                 stage.setdefault("restart_epsilon", Stage.restart_epsilon)

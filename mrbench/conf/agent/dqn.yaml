@@ -38,3 +38,8 @@ network:                  # §4.1; hidden layer and ReLU: SPEC §2
   kernel: 8
   pool: 2
   hidden: 256
+  # false: each max-pool floors and drops an odd last row or column, so no Q-value reads
+  # the image's last 2 rows and 3 columns (the road just ahead). true: Chainer's
+  # max_pooling_2d default (cover_all=True; the paper's optimizer is Chainer's), PyTorch's
+  # ceil_mode: the whole image, a 32 × 2 × 7 feature map instead of 32 × 1 × 6.
+  cover_all: false

@@ -8,4 +8,7 @@ mount_gap: 0.005      # m outside the robot's front surface (a camera inside a b
 pitch_deg: 15.0       # down
 near: 0.01            # m
 far: 6.0              # m
-pixels: {road: 255, robot: 127, other: 0}
+# island: the island's walls in the raw image (§5: walls of two colours, "black, brown and
+# white"); the DQN's input maps it to `other`, so it sees three values (§3.1). Only the
+# clockwise restart reads it (robots.restart.turn=clockwise).
+pixels: {road: 255, robot: 127, other: 0, island: 63}

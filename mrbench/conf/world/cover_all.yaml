@@ -1,0 +1,6 @@
+# @package _global_
+# The paper's optimizer, RMSpropGraves, is Chainer's; Chainer's max_pooling_2d covers the
+# whole input by default (cover_all=True). The network reads every row and column.
+agent:
+  network:
+    cover_all: true

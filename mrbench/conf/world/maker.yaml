@@ -1,0 +1,6 @@
+# @package _global_
+# §4.1: "the robot with collision executes the restart action"; §4.2: "overtaken robots
+# cannot detect overtaking robots because there is no rear camera". A robot–robot contact
+# is charged (reward D, restart) only to the robot that moved into the other.
+robots:
+  contact: maker

@@ -1,0 +1,200 @@
+"""The world's rules the paper reads two ways (mrbench/sim/rules.py), checked by hand:
+who a robot–robot contact is charged to, the clockwise restart, the island's colour, and
+Chainer's pooling."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+
+import numpy as np
+import pytest
+import torch
+
+from mrbench.config import ConfigError, compose
+from mrbench.env.multi_robot import MultiRobotEnv
+from mrbench.learn.network import QNetwork
+from mrbench.sim.arena import Arena
+from mrbench.sim.world import World
+from tests.conftest import NOISE_OFF, world_builder
+
+TOP = 0.6  # the top straight's centre line (y); clockwise there is +x
+
+
+@pytest.fixture
+def maker_at() -> Iterator:
+    """Worlds with `robots.contact=maker`, placed by hand, noise off."""
+    build, made = world_builder(compose([*NOISE_OFF, "robots.contact=maker"]))
+    yield build
+    for world in made:
+        world.close()
+
+
+# --- who a contact is charged to --------------------------------------------------------
+# Wrong implementations each case catches: charging both (the first world's rule), charging
+# the robot in front (the fixed order slow, fast_1, …), undoing the partner's move too.
+
+
+def test_a_rear_end_is_charged_to_the_robot_behind(maker_at) -> None:
+    # fast_1 0.23 m behind slow: 0.048 forward → 0.182 from where slow stood (< 0.22);
+    # slow's 0.024 forward takes it away from fast_1.
+    world = maker_at([(0.0, TOP, 0.0), (-0.23, TOP, 0.0)], ["slow", "fast_1"])
+    assert world.step(np.array([0, 0]), None) == [None, "robot"]
+    assert world.contacts == [(0, 1, (1,))]
+    np.testing.assert_allclose(world.poses[:, 0], [0.024, -0.23])  # slow's move stands
+
+
+def test_a_side_contact_is_charged_to_the_robot_that_turned_in(maker_at) -> None:
+    # abreast 0.23 m apart; fast_1 (above) heads 20° toward fast_2, which goes straight on
+    yaw = math.radians(-20)
+    world = maker_at([(0.0, TOP + 0.115, yaw), (0.0, TOP - 0.115, 0.0)], ["fast_1", "fast_2"])
+    assert world.step(np.array([0, 0]), None) == ["robot", None]
+    assert world.contacts == [(0, 1, (0,))]
+
+
+def test_a_head_on_contact_is_charged_to_both(maker_at) -> None:
+    # 0.26 m apart head on: each move alone leaves 0.212 m (< 0.22)
+    world = maker_at([(-0.13, TOP, 0.0), (0.13, TOP, math.pi)], ["fast_1", "fast_2"])
+    assert world.step(np.array([0, 0]), None) == ["robot", "robot"]
+    assert world.contacts == [(0, 1, (0, 1))]
+
+
+def test_under_both_the_rear_end_charges_both_and_still_names_its_maker(world_at) -> None:
+    world = world_at([(0.0, TOP, 0.0), (-0.23, TOP, 0.0)], ["slow", "fast_1"])
+    assert world.step(np.array([0, 0]), None) == ["robot", "robot"]
+    assert world.contacts == [(0, 1, (1,))]
+
+
+def test_in_training_only_the_maker_gets_d_and_restarts() -> None:
+    cfg = compose([*NOISE_OFF, "robots.contact=maker"])
+    env = MultiRobotEnv(cfg, mode="train", agents=["slow", "fast_1"])
+    try:
+        env.reset(seed=0)
+        env.world.place(np.array([(0.0, TOP, 0.0), (-0.23, TOP, 0.0)]))
+        _, rewards, _, _, infos = env.step({"slow": 0, "fast_1": 0})
+        assert rewards["fast_1"] == cfg.reward.collision
+        assert rewards["slow"] != cfg.reward.collision
+        assert infos["fast_1"]["made"] == ("slow",) and infos["slow"]["made"] == ()
+        assert infos["slow"]["touched"] == ("fast_1",)
+        # fast_1 backed up 0.10 m from where it stood; slow drove on
+        assert infos["fast_1"]["pose"][0] == pytest.approx(-0.33, abs=1e-3)
+        assert infos["slow"]["pose"][0] == pytest.approx(0.024)
+    finally:
+        env.close()
+
+
+# --- the clockwise restart --------------------------------------------------------------
+
+
+def _clockwise_tangent(arena: Arena, x: float, y: float) -> float:
+    """The clockwise direction round the island at (x, y): perpendicular to the line from
+    the island's nearest point, turned clockwise (along a straight: the straight)."""
+    bx, by = arena.island
+    qx, qy = min(max(x, -bx), bx), min(max(y, -by), by)
+    return math.atan2(-(x - qx), y - qy)
+
+
+def _restarts(turn: str, camera: str, points: int) -> np.ndarray:
+    """Degrees between the heading after a restart and the clockwise tangent, from 24
+    headings at `points` places along the ring × 3 across the corridor."""
+    cfg = compose([f"robots.restart.turn={turn}", f"camera={camera}"])
+    arena = Arena.from_config(cfg.arena)
+    world = World(arena, cfg.robots, cfg.camera, ["slow"])
+    off = []
+    try:
+        for s in np.linspace(0, arena.length, points, endpoint=False):
+            x, y, yaw = arena.centre_pose(float(s))
+            for lateral in (-0.25, 0.0, 0.25):  # toward the outer wall is +
+                px, py = x - lateral * math.sin(yaw), y + lateral * math.cos(yaw)
+                for heading in np.linspace(-math.pi, math.pi, 24, endpoint=False):
+                    world.place(np.array([[px, py, heading]]))
+                    world.restart(0)
+                    hx, hy, h = world.poses[0]
+                    d = h - _clockwise_tangent(arena, hx, hy)
+                    off.append(math.degrees((d + math.pi) % (2 * math.pi) - math.pi))
+    finally:
+        world.close()
+    return np.abs(np.array(off))
+
+
+def test_the_clockwise_restart_heads_clockwise_from_every_heading() -> None:
+    off = _restarts("clockwise", "raycast", 34)  # 2,448 restarts; 36 headings apart ≈ 0.2 m
+    # Measured: 2,442 within 90° of the clockwise tangent; the other 6 face the island at
+    # exactly 90°, beside its ends, where the island shows on both halves at every step.
+    assert np.mean(off < 90) >= 0.99
+    assert off.max() <= 90 + 1e-6
+    # The first world's rule turns round: a third of these restarts head the other way.
+    assert np.mean(_restarts("road", "raycast", 34) < 90) < 0.8
+
+
+def test_the_clockwise_restart_reads_the_pybullet_camera_too() -> None:
+    off = _restarts("clockwise", "pybullet", 6)
+    assert np.mean(off < 90) >= 0.99 and off.max() <= 90 + 1e-6
+
+
+@pytest.mark.parametrize("camera", ["raycast", "pybullet"])
+def test_the_island_has_its_own_colour_only_in_the_raw_image(camera: str) -> None:
+    cfg = compose([f"camera={camera}"])
+    world = World(Arena.from_config(cfg.arena), cfg.robots, cfg.camera, ["slow"])
+    try:
+        # on the top straight heading clockwise: the island lies on the image's right
+        world.place(np.array([[-0.3, TOP, 0.0]]))
+        raw = world.camera.raw_views(world.poses[None], 0)[0]  # (H, W) uint8
+        image = world.images()[0]
+        island = raw == cfg.camera.pixels.island
+        half = raw.shape[1] // 2
+        assert island[:, half:].sum() > 50 and island[:, :half].sum() == 0
+        assert not np.any(image == cfg.camera.pixels.island)  # the DQN sees three values
+        np.testing.assert_array_equal(np.where(island, cfg.camera.pixels.other, raw), image)
+    finally:
+        world.close()
+
+
+def test_the_raw_images_of_both_cameras_agree() -> None:
+    worlds = []
+    for camera in ("raycast", "pybullet"):
+        cfg = compose([f"camera={camera}"])
+        worlds.append(World(Arena.from_config(cfg.arena), cfg.robots, cfg.camera, ["slow"]))
+    try:
+        rng = np.random.default_rng(0)
+        arena = worlds[0].arena
+        poses = [arena.centre_pose(float(s)) for s in rng.uniform(0, arena.length, 20)]
+        views = np.array([(*p[:2], p[2] + rng.uniform(-math.pi, math.pi)) for p in poses])
+        raw = [w.camera.raw_views(views[:, None], 0) for w in worlds]  # (20, H, W) each
+        assert np.mean(raw[0] == raw[1]) >= 0.99
+        assert np.any(raw[0] == 63)
+    finally:
+        for world in worlds:
+            world.close()
+
+
+def test_the_island_colour_must_differ_from_the_three_values() -> None:
+    with pytest.raises(ConfigError, match=r"camera\.pixels\.island"):
+        compose(["camera.pixels.island=0"])
+    with pytest.raises(ConfigError, match=r"robots\.restart\.turn.*'road', 'clockwise'"):
+        compose(["robots.restart.turn=left"])
+    with pytest.raises(ConfigError, match=r"robots\.contact.*'both', 'maker'"):
+        compose(["robots.contact=nobody"])
+
+
+# --- Chainer's pooling --------------------------------------------------------------------
+
+
+def test_cover_all_pooling_reads_the_whole_image_and_its_parameter_count() -> None:
+    cfg = compose(["agent.network.cover_all=true"]).agent.network
+    torch.manual_seed(0)
+    net = QNetwork((2, 27, 48), 5, cfg)
+    # 27 × 48 → conv 20 × 41 → pool (ceil) 10 × 21 → conv 3 × 14 → pool (ceil) 2 × 7:
+    # FC 32·2·7 = 448 inputs (floor pooling: 1 × 6, 192). Parameters: conv 2·64·32+32,
+    # conv 32·64·32+32, FC 448·256+256, out 256·5+5 (floor: 120,389).
+    assert net.head[0].in_features == 448
+    assert sum(p.numel() for p in net.parameters()) == 4_128 + 65_568 + 114_944 + 1_285
+    assert sum(p.numel() for p in net.parameters()) == 185_925
+    x = torch.randint(0, 256, (1, 2, 27, 48), dtype=torch.uint8)
+    y = x.clone()
+    y[..., -1, :] = 255 - y[..., -1, :]  # the last row, the road just ahead
+    z = x.clone()
+    z[..., :, -1] = 255 - z[..., :, -1]  # the last column
+    with torch.no_grad():
+        q = net(x)
+        assert not torch.equal(q, net(y)) and not torch.equal(q, net(z))
