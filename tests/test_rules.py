@@ -198,3 +198,37 @@ def test_cover_all_pooling_reads_the_whole_image_and_its_parameter_count() -> No
     with torch.no_grad():
         q = net(x)
         assert not torch.equal(q, net(y)) and not torch.equal(q, net(z))
+
+
+# --- what the metrics count ----------------------------------------------------------------
+
+
+def _infos(s_fast: float, s_slow: float) -> dict[str, dict]:
+    return {"fast_1": {"s": s_fast, "arc": 0.0}, "slow": {"s": s_slow, "arc": 0.0}}
+
+
+def test_an_overtake_is_a_pass_in_the_same_direction_only() -> None:
+    from mrbench.trial.metrics import Overtakes
+
+    # a lap of 6.8 m; fast_1 starts 0.1 m behind slow (d = -0.1, level -1)
+    same = Overtakes({"fast_1": 1.0, "slow": 0.5}, 6.8)
+    same.reset(_infos(0.0, 0.1))
+    assert same.update(_infos(0.048, 0.124)) == 0
+    assert same.update(_infos(0.2, 0.15)) == 1  # both went on clockwise: an overtake
+    head_on = Overtakes({"fast_1": 1.0, "slow": 0.5}, 6.8)
+    head_on.reset(_infos(0.0, 0.1))
+    assert head_on.update(_infos(0.12, 0.08)) == 0  # slow drives the other way: a crossing
+    assert head_on.total == 0
+
+
+def test_a_window_counts_a_contact_once_and_who_made_it() -> None:
+    from mrbench.trial.metrics import Window
+
+    window = Window(["slow", "fast_1"])
+    infos = {
+        "slow": {"collision": "robot", "made": (), "touched": ("fast_1",), "s": 0.0},
+        "fast_1": {"collision": "robot", "made": ("slow",), "touched": ("slow",), "s": 0.0},
+    }
+    window.add({"slow": -20.0, "fast_1": -20.0}, infos, {"slow": 0.0, "fast_1": 0.0}, {}, 0)
+    row = window.row()
+    assert (row["robot"], row["contacts"], row["made_fast_1"], row["made_slow"]) == (2, 1, 1, 0)

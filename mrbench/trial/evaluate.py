@@ -58,6 +58,20 @@ class Trace:
         self.steps[j] = t
 
 
+def ended_by(present: list[str], infos: dict[str, dict]) -> dict[str, str]:
+    """Who ended a test run at this step: for a robot–robot contact the robots that moved
+    into the other ("+"-joined) and the one they met; else the first robot that collided."""
+    hit = [a for a in present if infos[a]["collision"]]
+    if not hit:
+        return {}
+    makers = [a for a in present if infos[a]["made"]]
+    if makers and any(infos[a]["collision"] == "robot" for a in hit):
+        met = {b for a in makers for b in infos[a]["touched"]} - set(makers)
+        partner = "+".join(a for a in present if a in met)
+        return {"ended_by": "+".join(makers), "partner": partner, "end": "robot"}
+    return {"ended_by": hit[0], "partner": "", "end": str(infos[hit[0]]["collision"])}
+
+
 class Evaluator:
     """`runs` test worlds for one set of present robots, built once and reused."""
 
@@ -92,7 +106,7 @@ class Evaluator:
             if traced is not None:
                 traced.record(j, 0, o, infos)
             rows.append(
-                {"run": j, "steps": 0, "ended_by": "", "end": "none"}
+                {"run": j, "steps": 0, "ended_by": "", "partner": "", "end": "none"}
                 | {f"reward_{a}": 0.0 for a in self.present}
             )
         alive = list(range(len(self.envs)))
@@ -115,8 +129,8 @@ class Evaluator:
                     traced.record(j, row["steps"], o, infos)
                 for a in self.present:
                     row[f"reward_{a}"] += rewards[a]
-                    if infos[a]["collision"] and not row["ended_by"]:
-                        row["ended_by"], row["end"] = a, infos[a]["collision"]
+                if not row["ended_by"]:
+                    row |= ended_by(self.present, infos)
                 if not any(terms.values()) and not any(truncs.values()):
                     still.append(j)
             alive = still

@@ -18,6 +18,8 @@ class Overtakes:
 
     With d = s_fast − s_slow (absolute, unwrapped), each new multiple of the lap length L
     that d reaches is one overtake; jitter back and forth across a crossing counts once.
+    Only a pass in the same direction counts: both robots went clockwise in the step that
+    crossed (a head-on pass of robots going opposite ways is used up, not counted).
     The slow robots are those with the smallest speed factor; if all are equal, none.
     """
 
@@ -30,10 +32,12 @@ class Overtakes:
         self.origin: dict[str, float] = {}
         self.best: dict[tuple[str, str], int] = {}
         self.base: dict[tuple[str, str], int] = {}
+        self.last: dict[str, float] = {}  # each robot's unwrapped s at the previous step
 
     def reset(self, infos: dict[str, dict]) -> None:
         """Start counting from the poses of a reset: `arc` is each robot's s(x, y) there."""
         self.origin = {a: info["arc"] for a, info in infos.items()}
+        self.last = {a: info["s"] for a, info in infos.items()}
         for pair in self.pairs:
             self.base[pair] = self.best[pair] = self._floor(pair, infos)
 
@@ -45,11 +49,14 @@ class Overtakes:
     def update(self, infos: dict[str, dict]) -> int:
         """Track one step; return the overtakes it completed."""
         new = 0
+        forward = {a: infos[a]["s"] > last for a, last in self.last.items()}
         for pair in self.pairs:
             level = self._floor(pair, infos)
             if level > self.best[pair]:
-                new += level - self.best[pair]
+                if forward[pair[0]] and forward[pair[1]]:
+                    new += level - self.best[pair]
                 self.best[pair] = level
+        self.last = {a: infos[a]["s"] for a in self.last}
         return new
 
     def state_dict(self) -> dict[str, Any]:
@@ -57,12 +64,14 @@ class Overtakes:
             "origin": dict(self.origin),
             "best": [self.best[p] for p in self.pairs],
             "base": [self.base[p] for p in self.pairs],
+            "last": dict(self.last),
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         self.origin = dict(state["origin"])
         self.best = dict(zip(self.pairs, state["best"], strict=True))
         self.base = dict(zip(self.pairs, state["base"], strict=True))
+        self.last = dict(state["last"])
 
     @property
     def total(self) -> int:
@@ -77,6 +86,8 @@ class Window:
         self.steps = 0
         self.wall = dict.fromkeys(self.agents, 0)
         self.robot = dict.fromkeys(self.agents, 0)
+        self.made = dict.fromkeys(self.agents, 0)  # contacts each robot moved into
+        self.contacts = 0  # robot–robot contacts, each counted once
         self.reward = dict.fromkeys(self.agents, 0.0)
         self.progress = dict.fromkeys(self.agents, 0.0)
         self.losses: dict[str, list[float]] = {a: [] for a in self.agents}
@@ -97,6 +108,8 @@ class Window:
                 self.wall[a] += 1
             elif hit == "robot":
                 self.robot[a] += 1
+            self.made[a] += len(infos[a]["made"])
+            self.contacts += sum(a < other for other in infos[a]["touched"])
             self.reward[a] += rewards[a]
             self.progress[a] += infos[a]["s"] - before[a]
             if losses.get(a) is not None:
@@ -108,11 +121,13 @@ class Window:
         row: dict[str, Any] = dict(context)
         row["steps"] = self.steps
         row["wall"] = sum(self.wall.values())
-        row["robot"] = sum(self.robot.values())
+        row["robot"] = sum(self.robot.values())  # robots charged with a contact
+        row["contacts"] = self.contacts
         row["overtakes"] = self.overtakes
         for a in self.agents:
             row[f"wall_{a}"] = self.wall[a]
             row[f"robot_{a}"] = self.robot[a]
+            row[f"made_{a}"] = self.made[a]
             row[f"reward_{a}"] = self.reward[a]
             row[f"progress_{a}"] = self.progress[a] / max(self.steps, 1)
             row[f"loss_{a}"] = float(np.mean(self.losses[a])) if self.losses[a] else math.nan
