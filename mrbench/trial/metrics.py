@@ -33,11 +33,13 @@ class Overtakes:
         self.best: dict[tuple[str, str], int] = {}
         self.base: dict[tuple[str, str], int] = {}
         self.last: dict[str, float] = {}  # each robot's unwrapped s at the previous step
+        self.counted = 0  # overtakes since the reset
 
     def reset(self, infos: dict[str, dict]) -> None:
         """Start counting from the poses of a reset: `arc` is each robot's s(x, y) there."""
         self.origin = {a: info["arc"] for a, info in infos.items()}
         self.last = {a: info["s"] for a, info in infos.items()}
+        self.counted = 0
         for pair in self.pairs:
             self.base[pair] = self.best[pair] = self._floor(pair, infos)
 
@@ -57,6 +59,7 @@ class Overtakes:
                     new += level - self.best[pair]
                 self.best[pair] = level
         self.last = {a: infos[a]["s"] for a in self.last}
+        self.counted += new
         return new
 
     def state_dict(self) -> dict[str, Any]:
@@ -65,6 +68,7 @@ class Overtakes:
             "best": [self.best[p] for p in self.pairs],
             "base": [self.base[p] for p in self.pairs],
             "last": dict(self.last),
+            "counted": self.counted,
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
@@ -72,10 +76,11 @@ class Overtakes:
         self.best = dict(zip(self.pairs, state["best"], strict=True))
         self.base = dict(zip(self.pairs, state["base"], strict=True))
         self.last = dict(state["last"])
+        self.counted = int(state["counted"])
 
     @property
     def total(self) -> int:
-        return sum(self.best[p] - self.base[p] for p in self.pairs)
+        return self.counted
 
 
 class Window:
