@@ -101,7 +101,8 @@ def test_figure_tables_are_the_means_over_seeds(store: Path, tmp_path: Path) -> 
     report(load([store])["exp"], tmp_path / "out")
     fig6 = pd.read_csv(tmp_path / "out" / "fig6_collisions.csv", index_col=0)
     assert fig6["wall_mean"].tolist() == [9.0, 3.0, 2.0, 1.0]
-    assert fig6["robot_mean"].tolist() == [2.0, 5.0, 7.0, 1.0]
+    # robot contacts: each charged to both robots in these trials, so robot / 2
+    assert fig6["robot_mean"].tolist() == [1.0, 2.5, 3.5, 0.5]
     assert (fig6["wall_low"] <= fig6["wall_mean"]).all() and (
         fig6["wall_mean"] <= fig6["wall_high"]
     ).all()
@@ -122,8 +123,15 @@ def test_figure_tables_are_the_means_over_seeds(store: Path, tmp_path: Path) -> 
 def test_verdicts_follow_the_data(store: Path, tmp_path: Path) -> None:
     report(load([store])["exp"], tmp_path / "a")
     summary = (tmp_path / "a" / "summary.md").read_text()
-    # walls halve at step 1,000 (9 → 3), robots at 2,000 (peak 7 at 1,500 → 1 at 2,000)
-    assert "(a) wall collisions fall before robot collisions: **reproduced**" in summary
+    # thirds of 4 windows: 2, 1, 1. Walls (7, 2, 2) and (5, 2, 0): first − middle 5 and 3;
+    # contacts robot / 2, (1.75, 4, 1) and (1.75, 3, 0): middle − last 3 and 3
+    assert (
+        "(a) wall collisions fall early, robot collisions after the middle stage: "
+        "**reproduced**" in summary
+    )
+    assert "walls first − middle +4.0 [+3.0, +5.0], lower on 2 of 2 seeds" in summary
+    assert "robots middle − last +3.0 [+3.0, +3.0]" in summary
+    assert summary.count("  - criterion: ") == 3 and summary.count("  - the paper: ") == 3
     assert "(b) fast robots overtake the slow one: **reproduced**" in summary
     # n = 2 against 2 cannot reach p < 0.05 with Mann–Whitney: inconclusive, P = 1.00
     assert "(c) the curriculum speeds learning up: **inconclusive**" in summary
@@ -142,9 +150,8 @@ def test_verdicts_follow_the_data(store: Path, tmp_path: Path) -> None:
     make_trial(flipped, "curriculum=none", 1, [1, 2, 8, 9], [10, 4, 2, 2], [50, 100, 150, 200])
     report(load([flipped])["exp"], tmp_path / "b")
     summary = (tmp_path / "b" / "summary.md").read_text()
-    assert (
-        "(a) wall collisions fall before robot collisions: **inconclusive**" in summary
-    )  # walls never fall
+    # walls (1.5, 8, 9) rise; contacts (3.5, 1, 1) stay flat after the middle third
+    assert "**not reproduced (walls and robots do not fall)**" in summary
     assert "(b) fast robots overtake the slow one: **not reproduced**" in summary
 
 
@@ -413,3 +420,41 @@ def test_the_way_round_of_the_test_runs_is_read_from_the_trajectories(store: Pat
         poses=poses,
     )
     assert stages.test_run_way(trial) == "+−+"
+
+
+def test_verdict_a_needs_both_halves_per_seed_and_counts_contacts_once(tmp_path: Path) -> None:
+    from mrbench.report.collisions import verdict_walls_then_robots
+
+    def verdict(walls: list[list[int]], robots: list[list[int]], name: str) -> str:
+        for seed, (w, r) in enumerate(zip(walls, robots, strict=True)):
+            make_trial(tmp_path / name, "curriculum=none", seed, w, r, [1, 1, 1])
+        return verdict_walls_then_robots(
+            load([tmp_path / name])["exp"].conditions["curriculum=none"]
+        )[0]
+
+    falls, flat, rises = [9, 3, 3], [4, 4, 4], [2, 6, 9]
+    assert verdict([falls, falls], [[8, 8, 2], [8, 6, 0]], "both") == "reproduced"
+    assert verdict([flat, flat], [[8, 8, 2], [8, 6, 0]], "walls") == (
+        "not reproduced (walls do not fall)"
+    )
+    # robot collisions halve between the first and the middle third, not after it
+    assert verdict([falls, falls], [[16, 8, 8], [12, 6, 6]], "early") == (
+        "not reproduced (robots do not fall)"
+    )
+    # one seed falls, the other rises: the paired interval spans 0
+    assert verdict([falls, rises], [[8, 8, 2], [2, 2, 8]], "mixed") == (
+        "not reproduced (walls and robots do not fall)"
+    )
+    assert verdict([falls], [[8, 8, 2]], "one") == "inconclusive"
+
+
+def test_a_trial_that_counted_its_contacts_is_read_as_counted(tmp_path: Path) -> None:
+    from mrbench.report.collisions import contacts
+
+    folder = make_trial(tmp_path, "curriculum=none", 0, [1, 1], [4, 3], [1, 1])
+    train = pd.read_csv(folder / "train.csv")
+    train["contacts"] = [3, 3]  # e.g. charged to the maker only: 4 charged, 3 contacts
+    train.to_csv(folder / "train.csv", index=False)
+    trial = load([tmp_path])["exp"].trials[0]
+    values, counted = contacts(trial)
+    assert counted and values.tolist() == [3.0, 3.0]

@@ -19,6 +19,7 @@ import pandas as pd
 from matplotlib.patches import Circle
 from omegaconf import OmegaConf
 
+from mrbench.report import collisions
 from mrbench.report.aggregate import Condition, Experiment, TrialData
 from mrbench.report.settings import settings
 from mrbench.report.stats import mean_band
@@ -55,16 +56,6 @@ def _full(present: pd.Series, trial: TrialData) -> pd.Series:
     return present.map(lambda p: set(str(p).split(",")) == everyone)
 
 
-def _by_seed(trials: list[TrialData], table: str, column: str, key: str) -> pd.DataFrame:
-    """One column per seed, indexed by `key`, three-robot rows only; steps all seeds share."""
-    frames = []
-    for t in trials:
-        df = getattr(t, table)
-        df = df[_full(df["present"], t)]
-        frames.append(df.groupby(key)[column].mean().rename(t.seed))
-    return pd.concat(frames, axis=1, join="inner").sort_index()
-
-
 def _band_frame(wide: pd.DataFrame, prefix: str) -> pd.DataFrame:
     mean, low, high = mean_band(wide.to_numpy().T)
     return pd.DataFrame(
@@ -73,22 +64,31 @@ def _band_frame(wide: pd.DataFrame, prefix: str) -> pd.DataFrame:
 
 
 def fig6(exp: Experiment, cond: Condition, out: Path) -> pd.DataFrame:
-    """Fig. 6: wall and robot collisions per training window, mean over seeds."""
+    """Fig. 6: wall collisions and robot–robot contacts per training window, mean over
+    seeds, one unit: a contact between two robots is one event (collisions.py)."""
     window = int(cond.trials[0].config["train"]["window"])
-    wall = _by_seed(cond.trials, "train", "wall", "multi_step")
-    robot = _by_seed(cond.trials, "train", "robot", "multi_step")
+    rows = {t.seed: collisions.three_robot(t).groupby("multi_step") for t in cond.trials}
+    wall = pd.concat([g["wall"].mean().rename(s) for s, g in rows.items()], axis=1, join="inner")
+    robot = pd.concat(
+        [g["contacts"].mean().rename(s) for s, g in rows.items()], axis=1, join="inner"
+    )
     table = pd.concat([_band_frame(wall, "wall"), _band_frame(robot, "robot")], axis=1)
     table.index.name = "training_step"
     table.insert(0, "seeds", wall.shape[1])
+    counted = all(collisions.contacts(t)[1] for t in cond.trials)
+    robot_label = "robot–robot contacts" + ("" if counted else " (robot collisions / 2)")
     fig, ax = plt.subplots(figsize=(7, 4), constrained_layout=True)
-    for kind, colour in (("wall", "tab:gray"), ("robot", "tab:purple")):
-        ax.plot(table.index, table[f"{kind}_mean"], color=colour, label=f"collisions with {kind}s")
+    for kind, colour, name in (
+        ("wall", "tab:gray", "collisions with walls"),
+        ("robot", "tab:purple", robot_label),
+    ):
+        ax.plot(table.index, table[f"{kind}_mean"], color=colour, label=name)
         ax.fill_between(
             table.index, table[f"{kind}_low"], table[f"{kind}_high"], color=colour, alpha=0.25
         )
     ax.set(
         xlabel="training steps (three robots)",
-        ylabel=f"collisions per {window} steps",
+        ylabel=f"events per {window} steps (a contact counts once)",
         title=f"{exp.name}: Fig. 6, {label(cond)}, mean of {_seeds(wall.shape[1])} (95 % band)",
     )
     ax.legend()

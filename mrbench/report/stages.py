@@ -75,9 +75,11 @@ def test_run_table(exp: Experiment) -> pd.DataFrame:
                 per_seed["steps"].append(ev["steps"].mean())
                 per_seed["evals"].append(ev["eval"].nunique())
                 ended = _column(ev, "ended_by", "").fillna("").astype(str)
+                makers = ended.str.split("+")  # a contact both robots made names both
                 for a in agents:
+                    by_a = makers.map(lambda names, a=a: a in names)
                     for kind in ("wall", "robot"):
-                        share = ((ended == a) & (ev["end"] == kind)).mean()
+                        share = (by_a & (ev["end"] == kind)).mean()
                         per_seed.setdefault(f"{a} ({kind}) %", []).append(100 * share)
                 per_seed.setdefault("lasted %", []).append(100 * (ended == "").mean())
             if not per_seed["steps"]:

@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 from scipy.stats import spearmanr
 
-from mrbench.report import figures, retests, stages, variants
+from mrbench.report import collisions, figures, retests, stages, variants
 from mrbench.report.aggregate import Condition, Experiment, TrialData
 from mrbench.report.settings import settings
 from mrbench.report.stats import (
@@ -150,24 +150,25 @@ def _fmt_steps(x: float) -> str:
 # --- verdicts --------------------------------------------------------------------------
 
 
-def _fall_step(steps: np.ndarray, mean: np.ndarray) -> float:
-    """The first window after the curve's peak where it has fallen to half the peak."""
-    peak = int(np.argmax(mean))
-    after = np.flatnonzero(mean[peak:] <= mean[peak] / 2)
-    return float(steps[peak + after[0]]) if len(after) and mean[peak] > 0 else float("nan")
-
-
-def verdict_walls_first(table: pd.DataFrame) -> tuple[str, str]:
-    steps = table.index.to_numpy()
-    wall = _fall_step(steps, table["wall_mean"].to_numpy())
-    robot = _fall_step(steps, table["robot_mean"].to_numpy())
-    numbers = (
-        f"wall collisions fall to half their peak at step {_fmt_steps(wall)}, "
-        f"robot collisions at step {_fmt_steps(robot)}"
-    )
-    if np.isnan(wall) or np.isnan(robot):
-        return "inconclusive", numbers + " (a curve never halves)"
-    return ("reproduced" if wall < robot else "not reproduced"), numbers
+PAPER_B: Final = (
+    '"The fast two robots acquired behavior to overtake the slow robot." (§5; '
+    '§4.1: "It is expected that the fast two robots acquire behavior to overtake the slow '
+    'robot.")'
+)
+CRITERION_B: Final = (
+    "overtakes per test run (a fast robot passing the slow one, both going clockwise; the "
+    "first world's trials, which lack `contacts` in train.csv, counted head-on crossings "
+    "too) over the late evaluations; reproduced when some condition's mean has its 95 % band over "
+    "seeds above 0, not reproduced when every condition's mean is 0"
+)
+PAPER_C: Final = (
+    '"From Figure 9, we can see that curriculum learning accelerates behavior learning."'
+)
+CRITERION_C: Final = (
+    "each seed's mean test-run steps over all three-robot evaluations (the area under its "
+    "Fig. 9 curve); reproduced when P(curriculum > no curriculum) > 0.5 with a two-sided "
+    "Mann–Whitney p below the report's alpha, not reproduced when < 0.5 with such a p"
+)
 
 
 def verdict_overtakes(table: pd.DataFrame) -> tuple[str, str]:
@@ -232,7 +233,6 @@ def _power(with_c: np.ndarray, without: np.ndarray) -> str:
 def write(
     exp: Experiment,
     out: Path,
-    fig6: pd.DataFrame | None,
     overtakes: pd.DataFrame,
     chosen: dict[str, str],
 ) -> Path:
@@ -320,17 +320,27 @@ def write(
             "final scores between seeds: the rest is between the seeds' policies"
         )
     lines += ["", "## Verdicts", ""]
-    walls = (
-        verdict_walls_first(fig6)
-        if fig6 is not None
-        else ("inconclusive", "no no-curriculum trials")
-    )
-    for name, (verdict, numbers) in (
-        ("(a) wall collisions fall before robot collisions", walls),
-        ("(b) fast robots overtake the slow one", verdict_overtakes(overtakes)),
-        ("(c) the curriculum speeds learning up", verdict_curriculum(with_c, without)),
+    lines += ["Each verdict tests the paper's own words by the criterion printed beside it.", ""]
+    for name, (verdict, numbers), (words, criterion) in (
+        (
+            "(a) wall collisions fall early, robot collisions after the middle stage",
+            collisions.verdict_walls_then_robots(without),
+            (collisions.PAPER_A, collisions.CRITERION_A),
+        ),
+        (
+            "(b) fast robots overtake the slow one",
+            verdict_overtakes(overtakes),
+            (PAPER_B, CRITERION_B),
+        ),
+        (
+            "(c) the curriculum speeds learning up",
+            verdict_curriculum(with_c, without),
+            (PAPER_C, CRITERION_C),
+        ),
     ):
         lines.append(f"- {name}: **{verdict}**: {numbers}")
+        lines.append(f"  - the paper: {words}")
+        lines.append(f"  - criterion: {criterion}")
     lines += _stage_section(exp)
     if chosen:
         lines += ["", "## Drawn test runs (trajectory.png)", ""]
@@ -338,6 +348,28 @@ def write(
     path = out / "summary.md"
     path.write_text("\n".join(lines) + "\n")
     return path
+
+
+def _ended_by_note(exp: Experiment) -> list[str]:
+    """What `ended_by` means in these trials: who made the contact, or (trials without the
+    `partner` column) the first robot in a fixed order."""
+    old = [t.name for t in exp.trials if "partner" not in t.evals]
+    if not old:
+        return [
+            "A robot–robot end is credited to the robot that moved into the other (to each "
+            "of them when both did: a head-on end counts for both).",
+            "",
+        ]
+    agents = ", ".join(exp.trials[0].config["robots"]["agents"])
+    return [
+        f"In {len(old)} of these {len(exp.trials)} trials (those whose eval.csv lacks "
+        "`partner`), a robot–robot end is credited to the first robot of the two in the "
+        f"fixed order {agents}, not to the one that made the contact: their robot columns "
+        "say which robots met, not who ran into whom. Who made those contacts cannot be "
+        "re-derived from the archive: a contact undid both robots' moves, so the traced "
+        "poses do not hold the move that touched.",
+        "",
+    ]
 
 
 def _stage_section(exp: Experiment) -> list[str]:
@@ -356,6 +388,7 @@ def _stage_section(exp: Experiment) -> list[str]:
         "",
         "### Test runs per stage: length, and which robot ended them and how",
         "",
+        *_ended_by_note(exp),
         *stages.markdown(stages.test_run_table(exp)),
         "",
         "### Training per stage and robot: collisions per window, the way round, ε",
@@ -561,10 +594,11 @@ def report(exp: Experiment, out: Path) -> list[Path]:
     """Every file of one experiment's report into `out`."""
     out.mkdir(parents=True, exist_ok=True)
     without = next((c for c in exp.conditions.values() if c.curriculum == "none"), None)
-    table6 = figures.fig6(exp, without, out) if without is not None else None
+    if without is not None:
+        figures.fig6(exp, without, out)
     figures.fig9(exp, out)
     over = figures.overtakes(exp, out)
     chosen = figures.trajectories(exp, out)
     chosen |= _video(exp, out)
-    write(exp, out, table6, over, chosen)
+    write(exp, out, over, chosen)
     return sorted(out.iterdir())

@@ -1,0 +1,116 @@
+"""Collisions as events: a wall collision is one robot's, a robot–robot contact is one
+event however many robots it was charged to; and verdict (a) in the paper's own words.
+
+Trials that store `contacts` (each contact once) give it exactly. The first world's
+trials predate it: they store `robot`, each contact once per robot charged, and charged
+both robots of every contact (`robots.contact=both`) unless one of them hit a wall in the
+same step, so `robot / 2` is their contact count, to within those rare steps.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Final
+
+import numpy as np
+import pandas as pd
+
+from mrbench.report.aggregate import Condition, TrialData
+from mrbench.report.stats import Paired, paired
+
+PHASES: Final = ("first", "middle", "last")  # thirds of three-robot training
+# §4.2, as the verdict reads it:
+PAPER_A: Final = (
+    '"The number of collisions with walls decreased at the beginning of learning, and the '
+    'number of collisions with other robots decreased after the middle stage of learning."'
+)
+CRITERION_A: Final = (
+    "per seed, collisions per window in each third of three-robot training; reproduced "
+    "when wall collisions fall from the first third to the middle one and robot contacts "
+    "from the middle third to the last one, each mean paired difference with its 95 % "
+    "bootstrap interval over seeds above 0"
+)
+
+
+def contacts(trial: TrialData) -> tuple[pd.Series, bool]:
+    """Robot–robot contacts per training row, and whether the trial counted them (True) or
+    they are `robot / 2` of a trial that charged both robots (False)."""
+    train = trial.train
+    if "contacts" in train:
+        return train["contacts"].astype(float), True
+    return train["robot"].astype(float) / 2, False
+
+
+def three_robot(trial: TrialData) -> pd.DataFrame:
+    """The training rows with every robot present, with `contacts` as events."""
+    everyone = set(trial.config["robots"]["agents"])
+    train = trial.train.copy()
+    train["contacts"] = contacts(trial)[0]
+    full = train["present"].map(lambda p: set(str(p).split(",")) == everyone)
+    return train[full]
+
+
+def by_third(trial: TrialData, column: str) -> np.ndarray:
+    """The mean per window of `column` in each third of three-robot training. (3,)."""
+    rows = three_robot(trial)[column].to_numpy(dtype=np.float64)
+    return np.array([part.mean() for part in np.array_split(rows, len(PHASES))])
+
+
+@dataclass(frozen=True)
+class PhaseTest:
+    """One condition's collisions per window by third, and the two paired differences."""
+
+    walls: np.ndarray  # (S, 3) wall collisions per window, per seed and third
+    robots: np.ndarray  # (S, 3) robot contacts per window
+    walls_fall: Paired  # first − middle
+    robots_fall: Paired  # middle − last
+    counted: bool  # every trial counted its contacts (else robot / 2)
+
+
+def phase_test(cond: Condition) -> PhaseTest:
+    walls = np.array([by_third(t, "wall") for t in cond.trials])
+    robots = np.array([by_third(t, "contacts") for t in cond.trials])
+    return PhaseTest(
+        walls,
+        robots,
+        paired(walls[:, 0], walls[:, 1]),
+        paired(robots[:, 1], robots[:, 2]),
+        all(contacts(t)[1] for t in cond.trials),
+    )
+
+
+def _thirds(values: np.ndarray) -> str:
+    return " / ".join(f"{v:.1f}" for v in values.mean(axis=0))
+
+
+def _difference(p: Paired, n: int) -> str:
+    d = p.difference
+    return f"{d.value:+.1f} [{d.low:+.1f}, {d.high:+.1f}], lower on {p.wins} of {n} seeds"
+
+
+def verdict_walls_then_robots(cond: Condition | None) -> tuple[str, str]:
+    """Verdict (a): its criterion is `CRITERION_A`."""
+    if cond is None or len(cond.trials) < 2:
+        return "inconclusive", "needs the no-curriculum trials of at least 2 seeds"
+    test = phase_test(cond)
+    n = len(cond.trials)
+    unit = "contacts" if test.counted else "contacts (robot collisions / 2)"
+    numbers = (
+        f"per window by third, walls {_thirds(test.walls)}, robot {unit} "
+        f"{_thirds(test.robots)} (n = {n}); walls first − middle "
+        f"{_difference(test.walls_fall, n)}; robots middle − last "
+        f"{_difference(test.robots_fall, n)}"
+    )
+    walls, robots = test.walls_fall.difference.low > 0, test.robots_fall.difference.low > 0
+    if walls and robots:
+        return "reproduced", numbers
+    missing = [what for what, ok in (("walls", walls), ("robots", robots)) if not ok]
+    return f"not reproduced ({' and '.join(missing)} do not fall)", numbers
+
+
+def counterclockwise_share(trial: TrialData) -> float:
+    """The share of three-robot training windows in which some robot's mean progress along
+    the centre line was negative: it drove counterclockwise, against §4.1."""
+    rows = three_robot(trial)
+    progress = rows.filter(like="progress_")
+    return float((progress < 0).any(axis=1).mean()) if len(rows) else float("nan")
