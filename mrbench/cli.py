@@ -98,13 +98,15 @@ def report(
         experiments = load(runs_dirs or [Path("runs")])
     except ReportError as err:
         raise fail(str(err)) from None
+    from mrbench.report.settings import settings
     from mrbench.report.summary import report as write_report  # matplotlib: only now
 
     for name, exp in sorted(experiments.items()):
         if not exp.conditions:
             typer.echo(f"{name}: no complete trial, skipped", err=True)
             continue
-        for path in write_report(exp, out / name):
+        paper = experiments.get(settings().paper_experiment)  # a screen's first world
+        for path in write_report(exp, out / name, paper):
             typer.echo(str(path))
 
 

@@ -458,3 +458,51 @@ def test_a_trial_that_counted_its_contacts_is_read_as_counted(tmp_path: Path) ->
     trial = load([tmp_path])["exp"].trials[0]
     values, counted = contacts(trial)
     assert counted and values.tolist() == [3.0, 3.0]
+
+
+def test_the_screen_sets_each_reading_beside_the_first_world_on_its_seeds(tmp_path: Path) -> None:
+    runs = tmp_path / "runs"
+    for seed, steps in ((0, [100, 100, 100, 100]), (1, [200, 200, 200, 200])):
+        make_trial(
+            runs,
+            "curriculum=none",
+            seed,
+            [4, 2, 2, 2],
+            [8, 8, 4, 4],
+            steps,
+            experiment="curriculum",
+        )
+        folder = make_trial(
+            runs,
+            "curriculum=none",
+            seed,
+            [4, 2, 2, 2],
+            [2, 2, 2, 2],
+            [s + 50 for s in steps],
+            experiment="screen",
+        )
+        train = pd.read_csv(folder / "train.csv")
+        train["contacts"] = [1, 1, 1, 1]
+        train["progress_slow"] = [0.01, -0.01, 0.01, 0.01]  # one window of four against s
+        train.to_csv(folder / "train.csv", index=False)
+    screen = runs / "screen"
+    (screen / "curriculum=none").rename(screen / "curriculum=none,world=clockwise")
+    experiments = load([runs])
+    report(experiments["screen"], tmp_path / "out", experiments["curriculum"])
+    summary = (tmp_path / "out" / "summary.md").read_text()
+    assert "## The screen: each reading of the paper's world against the first world" in summary
+    rows = [
+        line
+        for line in summary.splitlines()
+        if line.startswith("| first world") or line.startswith("| world=clockwise")
+    ]
+    # first world: robot / 2 = (4, 2, 2) by third; the reading counted 1 contact a window
+    assert rows[0].startswith(
+        "| first world (seeds of world=clockwise) | 2 | 0.0 [0.0, 0.0] | 4.0 / 2.0 / 2.0 |"
+    )
+    assert rows[1].startswith("| world=clockwise | 2 | 25.0 [25.0, 25.0] | 1.0 / 1.0 / 1.0 |")
+    assert (
+        "`world=clockwise` − first world, seeds 0, 1: final score 50.0 [50.0, 50.0] "
+        "(n = 2) steps, higher on 2 of 2" in summary
+    )
+    assert "counterclockwise windows +25.0 percentage points" in summary

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Any
+from typing import Any, Final
 
 import matplotlib
 
@@ -32,7 +32,24 @@ plt.rcParams["svg.hashsalt"] = "mrbench"  # the same runs give the same files
 
 
 def label(condition: Condition) -> str:
-    return settings().labels.get(condition.curriculum, condition.name)
+    """The curriculum's label, with the condition's other overrides (e.g. world=clockwise)."""
+    base = settings().labels.get(condition.curriculum, condition.name)
+    extra = [p for p in condition.name.split(",") if not p.startswith("curriculum=")]
+    return ", ".join([base, *extra])
+
+
+OTHER_COLOURS: Final = ("tab:purple", "tab:brown", "tab:olive", "tab:cyan", "tab:pink")
+
+
+def colours(exp: Experiment) -> dict[str, str | None]:
+    """Each condition's colour: its curriculum's, or for a condition with other overrides
+    (e.g. world=clockwise) the next of `OTHER_COLOURS`, in the conditions' order."""
+    picked: dict[str, str | None] = {}
+    others = iter(OTHER_COLOURS * (1 + len(exp.conditions) // len(OTHER_COLOURS)))
+    for cond in exp.conditions.values():
+        plain = cond.name == f"curriculum={cond.curriculum}"
+        picked[cond.name] = settings().colours.get(cond.curriculum) if plain else next(others)
+    return picked
 
 
 def _seeds(n: int) -> str:
@@ -153,7 +170,7 @@ def fig9(exp: Experiment, out: Path) -> pd.DataFrame:
     ):
         for cond in exp.conditions.values():
             rows = table[table["condition"] == label(cond)]
-            colour = settings().colours.get(cond.curriculum)
+            colour = colours(exp)[cond.name]
             for robots, style in (("all robots", "-"), ("slow alone (stage 1)", ":o")):
                 part = rows[rows["robots"] == robots]
                 if part.empty or (robots != "all robots" and axis == "multi_step"):
@@ -187,7 +204,7 @@ def overtakes(exp: Experiment, out: Path) -> pd.DataFrame:
         band = _eval_band(cond, "overtakes", solo=False)
         if band.empty:
             continue
-        colour = settings().colours.get(cond.curriculum)
+        colour = colours(exp)[cond.name]
         ax.plot(band["multi_step"], band["overtakes_mean"], color=colour, label=label(cond))
         ax.fill_between(
             band["multi_step"],

@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 from scipy.stats import spearmanr
 
-from mrbench.report import collisions, figures, retests, stages, variants
+from mrbench.report import collisions, figures, retests, screen, stages, variants
 from mrbench.report.aggregate import Condition, Experiment, TrialData
 from mrbench.report.settings import settings
 from mrbench.report.stats import (
@@ -235,6 +235,7 @@ def write(
     out: Path,
     overtakes: pd.DataFrame,
     chosen: dict[str, str],
+    paper: Experiment | None = None,
 ) -> Path:
     by_curriculum = {c.curriculum: c for c in exp.conditions.values()}
     lines = [f"# {exp.name}: summary", ""]
@@ -342,6 +343,10 @@ def write(
         lines.append(f"  - the paper: {words}")
         lines.append(f"  - criterion: {criterion}")
     lines += _stage_section(exp)
+    if any("world=" in c.name for c in exp.conditions.values()):
+        base = paper if paper is not exp else None
+        base_finals = finals_by_seed(base) if base is not None else {}
+        lines += screen.section(exp, base, finals_by_seed(exp), base_finals)
     if chosen:
         lines += ["", "## Drawn test runs (trajectory.png)", ""]
         lines += [f"- {what}: {where}" for what, where in chosen.items()]
@@ -590,8 +595,9 @@ def _video(exp: Experiment, out: Path) -> dict[str, str]:
     }
 
 
-def report(exp: Experiment, out: Path) -> list[Path]:
-    """Every file of one experiment's report into `out`."""
+def report(exp: Experiment, out: Path, paper: Experiment | None = None) -> list[Path]:
+    """Every file of one experiment's report into `out`; `paper`, the paper experiment's
+    trials, is the first-world baseline of a screen of the world's readings."""
     out.mkdir(parents=True, exist_ok=True)
     without = next((c for c in exp.conditions.values() if c.curriculum == "none"), None)
     if without is not None:
@@ -600,5 +606,5 @@ def report(exp: Experiment, out: Path) -> list[Path]:
     over = figures.overtakes(exp, out)
     chosen = figures.trajectories(exp, out)
     chosen |= _video(exp, out)
-    write(exp, out, over, chosen)
+    write(exp, out, over, chosen, paper)
     return sorted(out.iterdir())
