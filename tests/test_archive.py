@@ -1,5 +1,6 @@
 """`mrbench archive`: a committed copy of complete trials that `mrbench report` reads as
-it reads runs/, byte for byte, without checkpoints or recordings."""
+it reads runs/, byte for byte, with the final networks but no resumable checkpoint or
+recording; it never deletes a file."""
 
 from __future__ import annotations
 
@@ -45,8 +46,10 @@ def test_the_archive_holds_the_small_files_and_reports_byte_identically(
             "train.csv",
             "eval.csv",
             "trajectories",
+            "checkpoints",
         }
         assert list((trial / "trajectories").glob("eval-*.npz"))
+        assert [p.name for p in (trial / "checkpoints").iterdir()] == ["final.pt"]
     # the same report from the archive as from the run store
     assert cli("report", runs, "--out", tmp_path / "a").returncode == 0
     assert cli("report", tmp_path / "results", "--out", tmp_path / "b").returncode == 0
@@ -93,3 +96,33 @@ def test_incomplete_trials_stay_out_and_an_empty_store_is_an_error(
     empty = cli("archive", tmp_path / "empty", tmp_path / "results2")
     assert empty.returncode == 2 and "no complete trial" in empty.stderr
     assert not (tmp_path / "results2").exists()
+
+
+def test_the_archive_refuses_its_own_run_store_and_a_file(tiny_runs: Path, tmp_path: Path) -> None:
+    before = files(tiny_runs)
+    for dest in (tiny_runs, tiny_runs / "inside", tiny_runs.parent):
+        done = cli("archive", tiny_runs, dest, "--replace")
+        assert done.returncode == 2 and "one inside the other" in done.stderr, dest
+        assert "Traceback" not in done.stderr
+    (tmp_path / "file").write_text("x")
+    done = cli("archive", tiny_runs, tmp_path / "file")
+    assert done.returncode == 2 and "a file, not a folder" in done.stderr
+    assert files(tiny_runs) == before  # nothing deleted, nothing added
+
+
+def test_replace_overwrites_only_what_it_copies_and_keeps_the_rest(
+    tiny_runs: Path, tmp_path: Path
+) -> None:
+    results = tmp_path / "results"
+    assert cli("archive", tiny_runs, results).returncode == 0
+    (trial,) = (results / "tiny").glob("*curriculum=none*/seed=0")
+    (trial / "eval.csv").write_text("eval\n")
+    (trial / "retest").mkdir(exist_ok=True)
+    (trial / "retest" / "mine.csv").write_text("a\n")
+    (trial / "NOTE.md").write_text("kept\n")
+    done = cli("archive", tiny_runs, results, "--replace")
+    assert done.returncode == 0, done.stderr
+    assert "replaced eval.csv" in done.stdout and "kept 2 only in the archive" in done.stdout
+    assert (trial / "NOTE.md").read_text() == "kept\n"
+    assert (trial / "retest" / "mine.csv").read_text() == "a\n"
+    assert (trial / "final.pt").exists() is False and (trial / "checkpoints" / "final.pt").is_file()

@@ -506,3 +506,13 @@ def test_the_screen_sets_each_reading_beside_the_first_world_on_its_seeds(tmp_pa
         "(n = 2) steps, higher on 2 of 2" in summary
     )
     assert "counterclockwise windows +25.0 percentage points" in summary
+
+
+def test_a_trial_given_twice_counts_once(store: Path, tmp_path: Path) -> None:
+    import shutil
+
+    copy = tmp_path / "copy"
+    shutil.copytree(store, copy)
+    exp = load([store, copy, store / "exp"])["exp"]
+    assert exp.conditions["curriculum=none"].seeds == [0, 1]
+    assert sum("counted once" in why for _, why in exp.excluded) == 4  # the copy's 4 trials

@@ -102,7 +102,7 @@ def load(paths: list[Path]) -> dict[str, Experiment]:
     for path in paths:
         if not path.is_dir():
             raise ReportError(f"RUNS_DIR {path}: no such folder")
-        metas += sorted(path.rglob("meta.json"))
+        metas += sorted(p.resolve() for p in path.rglob("meta.json"))
     if not metas:
         where = ", ".join(str(p) for p in paths)
         raise ReportError(
@@ -129,6 +129,10 @@ def load(paths: list[Path]) -> dict[str, Experiment]:
             exp.excluded.append((data.name, why))
             continue
         cond = exp.conditions.setdefault(data.condition, Condition(data.condition, []))
+        twin = next((t for t in cond.trials if t.seed == data.seed), None)
+        if twin is not None:  # the same trial in two of the folders given: it counts once
+            exp.excluded.append((str(folder), f"the same trial as {twin.path}: counted once"))
+            continue
         if cond.trials and _without_seed(cond.trials[0].config) != _without_seed(data.config):
             keys = config_diff(cond.trials[0].config, data.config)
             keys = [k for k in keys if k != "seed"]
