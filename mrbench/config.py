@@ -285,7 +285,31 @@ def _compose(overrides: tuple[str, ...], hydra: bool) -> DictConfig:
             )
     except (HydraException, OmegaConfBaseException) as err:
         raise ConfigError(_first_line(err)) from None
+    _check_dict_overrides(overrides, cfg)
     return validate(cfg)
+
+
+def _check_dict_overrides(overrides: tuple[str, ...], cfg: DictConfig) -> None:
+    """Hydra merges a dict value into the node it names (`robots.agents={}` changes
+    nothing): refuse one that does not leave the node equal to it."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    try:
+        parsed = OverridesParser.create().parse_overrides(list(overrides))
+    except HydraException:
+        return  # Hydra's compose has already accepted them; its own message stands
+    for o in parsed:
+        value = o.value() if not o.is_delete() and not o.is_sweep_override() else None
+        if not isinstance(value, dict):
+            continue
+        key = o.key_or_group
+        node = OmegaConf.select(cfg, key)
+        now = OmegaConf.to_container(node) if isinstance(node, DictConfig) else node
+        if now != value:
+            raise ConfigError(
+                f"{o.input_line}: Hydra merges a dict into {key} (it stays {now}); set its "
+                f"entries one by one ({key}.NAME=VALUE) or delete one with ~{key}.NAME"
+            )
 
 
 def _first_line(err: BaseException | None) -> str:
@@ -305,20 +329,45 @@ def _first_line(err: BaseException | None) -> str:
 # --- validation ------------------------------------------------------------------------
 
 
+TOP_KEYS: Final = (*SCHEMAS, "seed", "device", "threads", "hydra")  # all a config may hold
+SEED_LIMIT: Final[int] = 2**63  # numpy's SeedSequence wants >= 0; torch's seed, < 2**64
+
+
 def validate(cfg: DictConfig) -> DictConfig:
     """Type-check each section against its schema and the world's geometry; return cfg."""
+    unknown = [str(k) for k in cfg if k not in TOP_KEYS]
+    if unknown:
+        raise ConfigError(
+            f"{unknown[0]}: not a config key (a typo, or `+` on a new key?); the config's "
+            f"keys are {', '.join(TOP_KEYS[:-1])} and what they hold (`mrbench run --cfg job`)"
+        )
     for name, schema in SCHEMAS.items():
         if name not in cfg:
+            if name != "run":  # the run settings are not part of a stored trial's config
+                raise ConfigError(f"{name}: missing (deleted with ~{name}?); it is required")
             continue
         try:
             typed = OmegaConf.merge(OmegaConf.structured(schema), cfg[name])
         except OmegaConfBaseException as err:
             key = f"{name}.{err.full_key}" if getattr(err, "full_key", None) else name
             raise ConfigError(f"{key}: {_first_line(err)}") from None
+        missing = sorted(OmegaConf.missing_keys(typed))
+        if missing:
+            raise ConfigError(
+                f"{name}.{missing[0]}: missing (deleted with ~{name}.{missing[0]}?); "
+                "it needs a value"
+            )
         with open_dict(cfg):
             cfg[name] = typed
-    seed = cfg.get("seed", 0)
-    _require(isinstance(seed, int) and not isinstance(seed, bool), "seed", seed, "an integer")
+    if "seed" not in cfg:
+        raise ConfigError("seed: missing (deleted with ~seed?); an integer in [0, 2**63)")
+    seed = cfg.seed
+    _require(
+        isinstance(seed, int) and not isinstance(seed, bool) and 0 <= seed < SEED_LIMIT,
+        "seed",
+        seed,
+        "an integer in [0, 2**63)",
+    )
     _check_arena(cfg.arena, cfg.robots.diameter)
     _check_robots(cfg.robots)
     _check_reward(cfg.reward, len(cfg.robots.actions))
@@ -335,6 +384,7 @@ def validate(cfg: DictConfig) -> DictConfig:
     _check_test(cfg.test)
     _check_agent(cfg.agent)
     _check_train(cfg.train)
+    _check_memory(cfg)
     if "run" in cfg:
         _check_run(cfg.run, int(cfg.train.window))
     _require(str(cfg.device).split(":")[0] in DEVICES, "device", cfg.device, f"one of {DEVICES}")
@@ -501,6 +551,29 @@ def _check_agent(agent: Any) -> None:
 def _check_train(train: Any) -> None:
     for key in ("steps", "window", "eval_every", "eval_runs"):
         _require(train[key] >= 1, f"train.{key}", train[key], "an integer >= 1")
+
+
+def _check_memory(cfg: Any) -> None:
+    """Refuse sizes whose arrays cannot fit in this machine's memory: a replay memory per
+    robot (a frame and a few bytes per transition) and the step schedules (8 bytes a step)."""
+    pages = os.sysconf("SC_PHYS_PAGES") if hasattr(os, "sysconf") else -1
+    if pages <= 0:
+        return
+    memory = pages * os.sysconf("SC_PAGE_SIZE")
+    frame = int(cfg.camera.width) * int(cfg.camera.height)
+    replay = (frame + 16) * int(cfg.agent.replay_capacity) * len(cfg.robots.agents)
+    steps = 16 * int(cfg.train.steps)
+    for key, value, need in (
+        ("agent.replay_capacity", cfg.agent.replay_capacity, replay),
+        ("train.steps", cfg.train.steps, steps),
+    ):
+        _require(
+            need < memory,
+            key,
+            value,
+            f"a size that fits in memory (it needs ≈ {need / 2**30:,.0f} GiB, "
+            f"this machine has {memory / 2**30:,.0f} GiB)",
+        )
 
 
 def _check_run(run: Any, window: int) -> None:

@@ -130,29 +130,33 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
             total = trial_lib.total_steps(cfg)
             folder.start_meta(cfg, total)
             name = folder.path.relative_to(cfg.run.dir).as_posix()
-            precision, reason = choose_precision(
-                str(cfg.agent.precision), str(cfg.device), cpu_info()
-            )
-            progress = Progress(
-                name,
-                total,
-                float(cfg.run.progress_every),
-                (state or {}).get("env_step", 0),
-                trial_lib.update_schedule(cfg),
-                trial_lib.evaluation_steps(cfg),
-                f"precision {precision} ({reason})",
-            )
-            recorder = None
-            if cfg.run.record_every:
-                trial_id = str(uuid.uuid5(uuid.NAMESPACE_URL, f"mrbench/{name}"))  # same on resume
-                recorder = Recorder(folder.path, cfg, trial_id)
-                recorder.start((state or {}).get("env_step", 0))
-            probe = _probe(cfg, folder.meta() if state else {}, precision)
-            hook = StoreHook(folder, cfg, progress, recorder, probe)
-            main_thread = threading.current_thread() is threading.main_thread()
-            signums = (signal.SIGTERM, signal.SIGINT) if main_thread else ()
-            previous = handle(signums, hook.interrupt)
-            try:
+            hook: StoreHook | None = None
+            previous: dict = {}
+            try:  # any error from here on, before the loop or in it, fails the trial
+                precision, reason = choose_precision(
+                    str(cfg.agent.precision), str(cfg.device), cpu_info()
+                )
+                progress = Progress(
+                    name,
+                    total,
+                    float(cfg.run.progress_every),
+                    (state or {}).get("env_step", 0),
+                    trial_lib.update_schedule(cfg),
+                    trial_lib.evaluation_steps(cfg),
+                    f"precision {precision} ({reason})",
+                )
+                recorder = None
+                if cfg.run.record_every:
+                    trial_id = str(
+                        uuid.uuid5(uuid.NAMESPACE_URL, f"mrbench/{name}")
+                    )  # resume: same
+                    recorder = Recorder(folder.path, cfg, trial_id)
+                    recorder.start((state or {}).get("env_step", 0))
+                probe = _probe(cfg, folder.meta() if state else {}, precision)
+                hook = StoreHook(folder, cfg, progress, recorder, probe)
+                main_thread = threading.current_thread() is threading.main_thread()
+                signums = (signal.SIGTERM, signal.SIGINT) if main_thread else ()
+                previous = handle(signums, hook.interrupt)
                 outcome = trial_lib.run(cfg, hook, resume=state)
             except Exception as err:
                 error = f"{type(err).__name__}: {err}".splitlines()[0]
@@ -162,7 +166,7 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
                 return result | {"error": error, "wall_s": time.monotonic() - started}
             except KeyboardInterrupt:
                 folder.write_meta(status="interrupted", ended=now())
-                leave_if_a_worker(hook.interrupt.signum)
+                leave_if_a_worker(hook.interrupt.signum if hook is not None else None)
                 raise
             finally:
                 for signum, handler in previous.items():

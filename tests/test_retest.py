@@ -52,13 +52,14 @@ def test_counterclockwise_retests_drive_against_s(store: Path) -> None:
         table = pd.read_csv(path)
         distances = table.filter(like="distance_")
         assert len(table) == 2 and (distances.to_numpy() < 0).all()  # 2 runs, all backwards
-    # the archive keeps the retests (and still no networks)
+    # the archive keeps the retests and the final networks, no other checkpoint
     assert cli("archive", store, store.parent / "results").returncode == 0
     kept = sorted((store.parent / "results").rglob("retest/*.csv"))
     assert [p.relative_to(store.parent / "results") for p in kept] == [
         p.relative_to(store) for p in tables
     ]
-    assert not list((store.parent / "results").rglob("*.pt"))
+    networks = list((store.parent / "results").rglob("*.pt"))
+    assert len(networks) == 4 and {p.name for p in networks} == {"final.pt"}
 
 
 @pytest.mark.parametrize(
@@ -80,8 +81,10 @@ def test_bad_retests_are_refused_before_anything_is_written(
 
 
 def test_a_store_without_networks_is_refused(tiny_runs: Path, tmp_path: Path) -> None:
-    archived = cli("archive", tiny_runs, tmp_path / "results")  # keeps no networks
+    archived = cli("archive", tiny_runs, tmp_path / "results")
     assert archived.returncode == 0, archived.stderr
+    for networks in (tmp_path / "results").rglob("final.pt"):
+        networks.unlink()  # as in the first world's archive, which predates them
     for where, named in (
         (tmp_path / "results", "checkpoints/final.pt"),
         (tmp_path / "no", "no such"),

@@ -239,14 +239,23 @@ class TrialFolder:
         try:
             meta = json.loads(path.read_text())
         except FileNotFoundError:
+            held = [n for n in ("train.csv", "eval.csv") if (self.path / n).is_file()]
+            held += [str(p.relative_to(self.path)) for p in sorted(self.checkpoints.glob("*.pt"))]
+            if held:  # a trial ran here: going on would train it again from scratch
+                raise MetaError(
+                    f"{path} is missing, but the folder holds a trial's {', '.join(held)}; "
+                    "restore meta.json, or add run.fresh=true to start the trial over"
+                ) from None
             return {}
         except (OSError, ValueError) as err:
             raise MetaError(
                 f"{path} cannot be read ({type(err).__name__}: {str(err).splitlines()[0]}); "
-                "repair or delete it (its train.csv and eval.csv are kept), or add run.fresh=true"
+                "repair it, or add run.fresh=true to start the trial over"
             ) from None
         if not isinstance(meta, dict):
-            raise MetaError(f"{path} is not a JSON object; repair or delete it")
+            raise MetaError(
+                f"{path} is not a JSON object; repair it, or add run.fresh=true to start over"
+            )
         return meta
 
     def live(self) -> bool:
