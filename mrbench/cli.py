@@ -94,6 +94,8 @@ def report(
     """Regenerate the paper's figures and a summary with statistics from run folders."""
     from mrbench.report.aggregate import ReportError, load
 
+    if out.exists() and not out.is_dir():
+        raise fail(f"--out {out}: a file, not a folder")
     try:
         experiments = load(runs_dirs or [Path("runs")])
     except ReportError as err:

@@ -64,3 +64,70 @@ def test_an_error_before_the_loop_marks_the_trial_failed(
     meta = json.loads((folder / "meta.json").read_text())
     assert meta["status"] == "failed" and "no room" in meta["error"]
     assert TrialFolder(folder).meta()["status"] == "failed"  # not "running", not resumable
+
+
+def _cut(path: Path, how: str) -> None:
+    data = path.read_bytes()
+    lines = data.splitlines(keepends=True)
+    if how == "mid-line":
+        path.write_bytes(data[: len(data) - len(lines[-1]) // 2 - 1])
+    elif how == "line end":
+        path.write_bytes(b"".join(lines[:-1]))
+    else:  # header only
+        path.write_bytes(lines[0])
+
+
+@pytest.mark.parametrize(
+    ("table", "how"),
+    [
+        ("eval.csv", "mid-line"),
+        ("eval.csv", "line end"),
+        ("eval.csv", "header"),
+        ("train.csv", "mid-line"),
+        ("train.csv", "line end"),
+    ],
+)
+def test_a_cut_table_leaves_its_trial_out_of_the_report_by_name(
+    tiny_runs: Path, tmp_path: Path, table: str, how: str
+) -> None:
+    import shutil
+    import subprocess
+    import sys
+
+    runs = tmp_path / "runs"
+    shutil.copytree(tiny_runs, runs)
+    (folder,) = runs.glob("tiny/curriculum=none/seed=0")
+    _cut(folder / table, how)
+    command = [sys.executable, "-m", "mrbench.cli", "report", str(runs), "--out", "out"]
+    done = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, check=False)
+    assert done.returncode == 0 and "Traceback" not in done.stderr, done.stderr[-1500:]
+    summary = (tmp_path / "out" / "tiny" / "summary.md").read_text()
+    assert f"excluded `{folder}`: unusable tables" in summary, summary[:800]
+    assert "curriculum=none` (without curriculum): 1 complete, seeds 1" in summary
+
+
+def test_a_report_onto_a_file_is_refused(tiny_runs: Path, tmp_path: Path) -> None:
+    import subprocess
+    import sys
+
+    (tmp_path / "out").write_text("mine\n")
+    command = [sys.executable, "-m", "mrbench.cli", "report", str(tiny_runs), "--out", "out"]
+    done = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, check=False)
+    assert done.returncode == 2 and "a file, not a folder" in done.stderr
+    assert (tmp_path / "out").read_text() == "mine\n"
+
+
+def test_a_report_that_fails_writes_nothing(
+    tiny_runs: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from mrbench.report import figures
+    from mrbench.report.aggregate import load
+    from mrbench.report.summary import report
+
+    def broken(*args: object) -> None:
+        raise RuntimeError("the overtakes figure failed")
+
+    monkeypatch.setattr(figures, "overtakes", broken)  # after Fig. 6 and Fig. 9 are drawn
+    with pytest.raises(RuntimeError):
+        report(load([tiny_runs])["tiny"], tmp_path / "out" / "tiny")
+    assert [p.name for p in (tmp_path / "out").iterdir()] == []  # no figure, no temp folder

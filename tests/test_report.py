@@ -34,7 +34,9 @@ def make_trial(
 ) -> Path:
     """A trial folder as the pipeline writes it, with the given per-window and per-eval numbers."""
     curriculum = condition.split("=", 1)[1]
-    cfg = compose([f"curriculum={curriculum}", f"seed={seed}", f"agent.gamma={gamma}"])
+    cfg = compose(
+        [f"curriculum={curriculum}", f"seed={seed}", f"agent.gamma={gamma}", "train.eval_runs=2"]
+    )
     folder = root / experiment / condition / f"seed={seed}"
     folder.mkdir(parents=True)
     (folder / "config.yaml").write_text(yaml.safe_dump(stored_config(cfg)))

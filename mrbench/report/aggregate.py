@@ -9,7 +9,7 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Final
 
 import pandas as pd
 import yaml
@@ -79,6 +79,10 @@ def _read_trial(meta_path: Path) -> TrialData | str:
         retests = {p.stem: pd.read_csv(p) for p in sorted((folder / RETEST_DIR).glob("*.csv"))}
     except (OSError, ValueError, yaml.YAMLError, pd.errors.EmptyDataError) as err:
         return f"unreadable: {type(err).__name__}: {str(err).splitlines()[0]}"
+    if meta.get("status") == "complete":
+        why = _incomplete_tables(meta, config, train, evals)
+        if why:
+            return f"unusable tables: {why}"
     return TrialData(
         folder,
         folder.parent.parent.name,
@@ -90,6 +94,49 @@ def _read_trial(meta_path: Path) -> TrialData | str:
         evals,
         retests,
     )
+
+
+TRAIN_COLUMNS: Final = ("env_step", "multi_step", "present", "stage", "steps", "wall", "robot")
+EVAL_COLUMNS: Final = ("eval", "env_step", "multi_step", "present", "stage", "steps")
+
+
+def _incomplete_tables(
+    meta: dict[str, Any], config: Any, train: pd.DataFrame, evals: pd.DataFrame
+) -> str | None:
+    """Why a complete trial's tables cannot be what it wrote (cut short, emptied, edited),
+    or None: every column the report reads is there and filled, training reaches the
+    trial's last step, and every evaluation holds train.eval_runs test runs."""
+    for name, table, columns in (
+        ("train.csv", train, TRAIN_COLUMNS),
+        ("eval.csv", evals, EVAL_COLUMNS),
+    ):
+        if table.empty:
+            return f"{name} has no rows"
+        lacking = [c for c in columns if c not in table]
+        if lacking:
+            return f"{name} lacks {', '.join(lacking)}"
+        blank = [c for c in columns if table[c].isna().any()]
+        # a row cut mid-line: numbers blank where every other row has one (a text column
+        # such as ended_by is blank where nothing happened)
+        numbers = table.select_dtypes("number")
+        rest = numbers.iloc[:-1].notna().all() if len(table) > 1 else numbers.notna().all()
+        blank += [c for c in numbers if rest[c] and pd.isna(numbers[c].iloc[-1])]
+        if blank:
+            return f"{name} has blank {', '.join(map(str, blank))} (cut short?)"
+    total = meta.get("steps_total")
+    if isinstance(total, int) and int(train["env_step"].iloc[-1]) != total:
+        return (
+            f"train.csv ends at step {int(train['env_step'].iloc[-1]):,} of {total:,} (cut short?)"
+        )
+    runs = (config.get("train") or {}).get("eval_runs") if isinstance(config, dict) else None
+    if isinstance(runs, int):
+        short = evals.groupby("eval").size().loc[lambda n: n != runs]
+        if len(short):
+            return (
+                f"eval.csv's evaluation {int(short.index[0])} has {int(short.iloc[0])} of "
+                f"{runs} test runs (cut short?)"
+            )
+    return None
 
 
 def _without_seed(config: dict[str, Any]) -> str:

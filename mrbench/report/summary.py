@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import json
+import os
+import shutil
+import tempfile
 from pathlib import Path
 from typing import Any, Final
 
@@ -596,15 +599,23 @@ def _video(exp: Experiment, out: Path) -> dict[str, str]:
 
 
 def report(exp: Experiment, out: Path, paper: Experiment | None = None) -> list[Path]:
-    """Every file of one experiment's report into `out`; `paper`, the paper experiment's
-    trials, is the first-world baseline of a screen of the world's readings."""
-    out.mkdir(parents=True, exist_ok=True)
-    without = next((c for c in exp.conditions.values() if c.curriculum == "none"), None)
-    if without is not None:
-        figures.fig6(exp, without, out)
-    figures.fig9(exp, out)
-    over = figures.overtakes(exp, out)
-    chosen = figures.trajectories(exp, out)
-    chosen |= _video(exp, out)
-    write(exp, out, over, chosen, paper)
+    """Every file of one experiment's report into `out`, whole or not at all: written into
+    a temporary folder beside it, then moved in; `paper`, the paper experiment's trials,
+    is the first-world baseline of a screen of the world's readings."""
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}.", suffix=".tmp"))
+    try:
+        without = next((c for c in exp.conditions.values() if c.curriculum == "none"), None)
+        if without is not None:
+            figures.fig6(exp, without, tmp)
+        figures.fig9(exp, tmp)
+        over = figures.overtakes(exp, tmp)
+        chosen = figures.trajectories(exp, tmp)
+        chosen |= _video(exp, tmp)
+        write(exp, tmp, over, chosen, paper)
+        out.mkdir(exist_ok=True)
+        for path in sorted(tmp.iterdir()):
+            os.replace(path, out / path.name)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
     return sorted(out.iterdir())
