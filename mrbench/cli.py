@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import sys
@@ -17,6 +18,7 @@ app = typer.Typer(
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
+    context_settings={"help_option_names": ["-h", "--help"]},  # `run` passes -h to Hydra
 )
 
 
@@ -192,10 +194,11 @@ def view(
     config = run_dir / "config.yaml"
     if not config.is_file():
         raise fail(f"RUN_DIR {run_dir}: no config.yaml (not a trial folder of `mrbench run`)")
+    for name, value in (("--port", port), ("--web-port", web_port)):
+        if not 1 <= value <= 65535:
+            raise fail(f"{name}={value} is not allowed: a TCP port in [1, 65535]")
     if not recording.is_file():
-        meta = run_dir / "meta.json"
-        why = "its run recorded nothing (run.record_every=0)" if meta.is_file() else "not yet"
-        raise fail(f"RUN_DIR {run_dir}: no {RECORDING}: {why}")
+        raise fail(f"RUN_DIR {run_dir}: no {RECORDING}: {_why_no_recording(run_dir)}")
     agents = list(yaml.safe_load(config.read_text())["robots"]["agents"])
     from mrbench.view.record import (  # rerun: only now
         disable_analytics,
@@ -251,6 +254,31 @@ def view(
         if code:
             tail = log.read_text().strip().splitlines()[-1:] or ["(no output)"]
             raise fail(f"the rerun viewer stopped (exit {code}): {tail[0]}")
+
+
+def _why_no_recording(run_dir: Path) -> str:
+    """Why a trial folder holds no recording.rrd, from what it does hold."""
+    from mrbench.store.runs import TrialFolder
+
+    if (run_dir / "recording.parts").is_dir():
+        if TrialFolder(run_dir).live():
+            return "the trial is still running; its recording is put together when it completes"
+        return (
+            "the trial stopped before it finished, and its recording is put together when it "
+            "completes (`mrbench run` with the same overrides resumes it)"
+        )
+    try:
+        status = json.loads((run_dir / "meta.json").read_text()).get("status")
+    except (OSError, ValueError):
+        return "the trial has not started"
+    if status != "complete":
+        return f"the trial is {status}"
+    if not (run_dir / ".lock").exists():  # trained elsewhere: `mrbench archive` copied it
+        return (
+            "an archived trial: the archive keeps no recording (`mrbench video` draws its "
+            "traced test runs)"
+        )
+    return "its run recorded nothing (run.record_every=0)"
 
 
 @app.command()

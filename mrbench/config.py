@@ -389,6 +389,10 @@ def validate(cfg: DictConfig) -> DictConfig:
         _check_run(cfg.run, int(cfg.train.window))
     _require(str(cfg.device).split(":")[0] in DEVICES, "device", cfg.device, f"one of {DEVICES}")
     if str(cfg.device).startswith("cuda"):
+        drivers = ("/proc/driver/nvidia", "/dev/nvidiactl", "/dev/dxg")  # Linux, WSL2
+        no_driver = not any(Path(d).exists() for d in drivers)
+        if no_driver:  # no NVIDIA driver: refuse without loading torch (seconds)
+            _require(False, "device", cfg.device, "cpu here (no NVIDIA driver on this machine)")
         import torch
 
         _require(

@@ -121,6 +121,7 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
         if not cfg.run.fresh:
             folder.check_config(cfg)
         with folder.lock():
+            folder.clear_leftovers()
             if cfg.run.fresh:
                 folder.clear()
             if folder.meta().get("status") == "complete":

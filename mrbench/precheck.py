@@ -120,7 +120,7 @@ def check_writable(path: Path) -> None:
         try:
             os.rmdir(tempfile.mkdtemp(dir=ancestor, prefix=".mrbench-check-"))
         except OSError as err:
-            why = f"{ancestor}: {err.strerror or err}"
+            why = f"no folder can be made in {ancestor}: {err.strerror or err}"
     if why:
         raise ConfigError(f"run.dir={path}: cannot write trials there ({why}); a writable folder")
 

@@ -131,3 +131,73 @@ def test_a_report_that_fails_writes_nothing(
     with pytest.raises(RuntimeError):
         report(load([tiny_runs])["tiny"], tmp_path / "out" / "tiny")
     assert [p.name for p in (tmp_path / "out").iterdir()] == []  # no figure, no temp folder
+
+
+def _cli(*args: str | Path, cwd: Path | None = None):
+    import subprocess
+    import sys
+
+    command = [sys.executable, "-m", "mrbench.cli", *map(str, args)]
+    return subprocess.run(command, cwd=cwd, capture_output=True, text=True, check=False)
+
+
+@pytest.mark.parametrize("command", ["ls", "report", "archive", "view", "video", "retest"])
+def test_every_subcommand_takes_h_for_help(command: str) -> None:
+    done = _cli(command, "-h")
+    assert done.returncode == 0 and f" {command} [OPTIONS]" in done.stdout, done.stderr
+
+
+def test_view_says_why_a_folder_has_no_recording(tiny_runs: Path, tmp_path: Path) -> None:
+    import shutil
+
+    results = tmp_path / "results"
+    assert _cli("archive", tiny_runs, results).returncode == 0
+    (archived,) = results.glob("tiny/curriculum=none/seed=0")
+    done = _cli("view", archived)
+    assert done.returncode == 2 and "an archived trial" in done.stderr
+    stopped = tmp_path / "stopped"
+    shutil.copytree(archived, stopped)
+    (stopped / "recording.parts").mkdir()
+    meta = json.loads((stopped / "meta.json").read_text()) | {"status": "interrupted"}
+    (stopped / "meta.json").write_text(json.dumps(meta))
+    done = _cli("view", stopped)
+    assert done.returncode == 2 and "stopped before it finished" in done.stderr
+    assert "record_every" not in done.stderr
+    done = _cli("view", archived, "--web", "--port", "99999")
+    assert done.returncode == 2 and "--port=99999 is not allowed" in done.stderr
+
+
+def test_a_half_written_checkpoint_is_cleared_on_the_next_run(tmp_path: Path) -> None:
+    assert mrbench(tmp_path, *TINY).returncode == 0
+    (folder,) = (tmp_path / "runs" / "tiny").glob("*/seed=0")
+    left = folder / "checkpoints" / ".ckpt-000100.pt.x1y2.tmp"
+    left.write_bytes(b"half a checkpoint")
+    done = mrbench(tmp_path, *TINY)  # complete: skipped, but its leftovers go
+    assert done.returncode == 0 and not left.exists()
+
+
+def test_a_trial_in_a_log_file_prints_plain_progress_lines(tmp_path: Path) -> None:
+    done = mrbench(tmp_path, *TINY, "run.progress_every=0.000001")  # stderr is a pipe here
+    lines = [line for line in done.stderr.splitlines() if " steps (" in line and "ETA" in line]
+    assert done.returncode == 0 and len(lines) >= 5, done.stderr[-800:]
+    assert "\r" not in done.stderr
+
+
+def test_device_cuda_without_a_driver_is_refused_without_torch(tmp_path: Path) -> None:
+    if any(Path(d).exists() for d in ("/proc/driver/nvidia", "/dev/nvidiactl", "/dev/dxg")):
+        pytest.skip("this machine has an NVIDIA driver")
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from mrbench.config import compose, ConfigError\n"
+        "try: compose(['device=cuda'])\n"
+        "except ConfigError as e: print(e, 'torch' in sys.modules)"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert "no NVIDIA driver on this machine) False" in done.stdout, done.stderr
+
+
+def test_a_run_dir_that_cannot_hold_folders_names_why(tmp_path: Path) -> None:
+    done = mrbench(tmp_path, *TINY, runs=Path("/proc/nope"))
+    assert done.returncode == 2 and "no folder can be made in /proc" in done.stderr

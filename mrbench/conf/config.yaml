@@ -37,7 +37,7 @@ run:
   dir: runs
   checkpoint_every: 2500  # steps; a multiple of train.window
   fresh: false            # true: start an existing trial folder over
-  progress_every: 10.0    # seconds between progress lines (only on a terminal)
+  progress_every: 10.0    # seconds between progress lines on stderr (0: none)
   record_every: 10        # recording.rrd: every n-th training step (0: no recording)
   peak_every: 1000        # steps between samples of the matmul peak, ≈ 0.1 s each (meta.json; 0: none)
 

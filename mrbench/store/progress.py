@@ -31,7 +31,8 @@ RECENT_EVALS: Final[int] = 3
 
 
 class Progress:
-    """Prints `[name] steps/total, steps/s, ETA` every `every` seconds on a terminal.
+    """Prints `[name] steps/total, steps/s, ETA` every `every` seconds, one plain line each
+    (no carriage return), on a terminal and in a log file or a cluster's job output alike.
 
     The ETA is not a plain step rate: the warm-up and the solo stage are cheap, later steps
     carry up to one update per robot. It divides the work left (updates to come, from the
@@ -49,7 +50,7 @@ class Progress:
         note: str = "",
     ) -> None:
         self.name, self.total, self.every = name, total, every
-        self.enabled = every > 0 and sys.stderr.isatty()
+        self.enabled = every > 0
         self.start, self.start_steps = time.monotonic(), done
         self.last = self.start
         self.timing = False  # the clock starts at the first step, after the world is built

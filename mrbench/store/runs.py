@@ -272,6 +272,15 @@ class TrialFolder:
             return False
         return False
 
+    def clear_leftovers(self) -> list[Path]:
+        """Remove the temporary files of writes killed half way (a checkpoint's is three
+        replay memories, GBs); call it holding the lock. The paths removed."""
+        left = sorted(self.path.glob(".*.tmp")) + sorted(self.checkpoints.glob(".*.tmp"))
+        for path in left:
+            with contextlib.suppress(FileNotFoundError):
+                path.unlink()
+        return left
+
     def resume_step(self) -> int:
         """The step a resumed trial would start from: its newest checkpoint's."""
         files = self._checkpoint_files()
