@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import ast
+import json
 import re
 import subprocess
 import sys
@@ -92,6 +93,10 @@ def test_a_wheel_without_extras_runs_a_trial_and_a_report_outside_the_clone(
     )
     assert run.returncode == 0, run.stderr[-2000:]
     assert len(list((work / "runs" / "w").glob("*/seed=0/eval.csv"))) == 1
+    # the installed package records the commit it was built from, not null
+    (meta,) = (work / "runs" / "w").glob("*/seed=0/meta.json")
+    head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True)
+    assert json.loads(meta.read_text())["git"]["commit"] == head.stdout.strip()
     report = subprocess.run(
         [mrbench, "report", "runs", "--out", "reports"], cwd=work, capture_output=True, text=True
     )
@@ -108,3 +113,21 @@ def test_the_report_and_the_recorder_do_not_load_the_simulator() -> None:
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_a_built_package_carries_the_commit_it_was_built_from(tmp_path: Path) -> None:
+    """setup.py stamps mrbench/BUILD_COMMIT; the checkout itself holds none (it is ignored)."""
+    import zipfile
+
+    pip = [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q"]
+    done = subprocess.run(
+        [*pip, "-w", str(tmp_path), str(ROOT)],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    (wheel,) = tmp_path.glob("mrbench-*.whl")
+    stamp = json.loads(zipfile.ZipFile(wheel).read("mrbench/BUILD_COMMIT"))
+    head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True)
+    assert stamp["commit"] == head.stdout.strip()
+    assert not (ROOT / "mrbench" / "BUILD_COMMIT").exists()

@@ -80,7 +80,8 @@ def test_view_of_a_folder_without_a_recording_is_a_clear_error(tmp_path: Path) -
     assert proc.returncode == 2 and "not a trial folder" in proc.stderr
     # a trial folder run with run.record_every=0: said so, not "is it a trial folder?"
     (tmp_path / "config.yaml").write_text("robots: {agents: {slow: 0.5}}\n")
-    (tmp_path / "meta.json").write_text("{}")
+    (tmp_path / "meta.json").write_text('{"status": "complete"}')
+    (tmp_path / ".lock").touch()  # it ran here (an archived copy has no lock file)
     proc = subprocess.run(
         [sys.executable, "-m", "mrbench.cli", "view", str(tmp_path)],
         capture_output=True,

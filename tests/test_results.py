@@ -20,7 +20,10 @@ def test_the_committed_report_is_rebuilt_from_the_archive(tmp_path: Path) -> Non
         [*command, "--out", str(tmp_path)], capture_output=True, text=True, check=False
     )
     assert done.returncode == 0, done.stderr[-2000:]
-    assert files(tmp_path / "curriculum") == files(ROOT / "reports" / "curriculum")
+    experiments = sorted(p.name for p in (ROOT / "results").iterdir() if p.is_dir())
+    assert "curriculum" in experiments  # the first world's paper experiment
+    for name in experiments:  # and each later one (the screen of the world's readings, …)
+        assert files(tmp_path / name) == files(ROOT / "reports" / name), name
 
 
 def test_the_archive_holds_no_checkpoint_or_recording() -> None:

@@ -272,7 +272,11 @@ def write(
             lines.append(f"| {what} | `{key}` | `{_values(exp, key)}` |")
     versions = {json.dumps(t.meta.get("versions", {}), sort_keys=True) for t in exp.trials}
     gits = [t.meta.get("git") or {} for t in exp.trials]
-    commits = {f"{g.get('commit')}{' (dirty)' if g.get('dirty') else ''}" for g in gits}
+    commits = {
+        f"{g.get('commit') or 'unknown (not run from a checkout or a stamped build)'}"
+        f"{' (dirty)' if g.get('dirty') else ''}"
+        for g in gits
+    }
     lines += ["", "## Versions", "", f"- git: {', '.join(sorted(commits))}"]
     lines += [f"- packages: {v}" for v in sorted(versions)]
     lines += ["", "## Where the trials ran", ""]

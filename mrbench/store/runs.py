@@ -197,12 +197,24 @@ def from_tensors(obj: Any) -> Any:
 
 
 def _git() -> dict[str, Any]:
+    """The commit of the code that runs: the checkout's, or for an installed package the
+    one stamped into it at build time (setup.py: mrbench/BUILD_COMMIT); None for neither."""
     root = Path(__file__).resolve().parents[2]  # the checkout mrbench/ sits in
 
     def git(*args: str) -> str:
-        out = subprocess.run(["git", *args], cwd=root, capture_output=True, text=True, check=False)
+        try:
+            out = subprocess.run(["git", *args], cwd=root, capture_output=True, text=True)
+        except OSError:  # no git on this machine
+            return ""
         return out.stdout.strip() if out.returncode == 0 else ""
 
+    stamp = Path(__file__).resolve().parents[1] / "BUILD_COMMIT"  # only in a built package
+    if stamp.is_file():
+        try:
+            built = json.loads(stamp.read_text())
+        except (OSError, ValueError):
+            built = {}
+        return {"commit": built.get("commit"), "dirty": built.get("dirty"), "from": "build"}
     commit = git("rev-parse", "HEAD")
     return {
         "commit": commit or None,
