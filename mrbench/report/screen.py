@@ -56,6 +56,8 @@ def table(
             rows.append(_row(f"first world (seeds of {reading})", base, seeds, theirs))
         mine = finals[cond.name]
         rows.append(_row(reading, cond, seeds, mine))
+        verdict, numbers = collisions.verdict_walls_then_robots(cond)
+        lines.append(f"- verdict (a), `{reading}`: **{verdict}**: {numbers}")
         if base is None or len(seeds) < 2:
             continue
         comp = paired(np.array([mine[s] for s in seeds]), np.array([theirs[s] for s in seeds]))

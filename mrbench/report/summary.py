@@ -329,10 +329,16 @@ def write(
         )
     lines += ["", "## Verdicts", ""]
     lines += ["Each verdict tests the paper's own words by the criterion printed beside it.", ""]
+    nones = [c for c in exp.conditions.values() if c.curriculum == "none"]
+    walls = (
+        collisions.verdict_walls_then_robots(without)
+        if len(nones) < 2
+        else ("per condition", "several no-curriculum conditions: each in the screen section")
+    )
     for name, (verdict, numbers), (words, criterion) in (
         (
             "(a) wall collisions fall early, robot collisions after the middle stage",
-            collisions.verdict_walls_then_robots(without),
+            walls,
             (collisions.PAPER_A, collisions.CRITERION_A),
         ),
         (
