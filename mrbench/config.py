@@ -476,6 +476,14 @@ def _check_robots(robots: Any) -> None:
     _require(robots.restart.backup >= 0, "robots.restart.backup", robots.restart.backup, ">= 0")
     turn = robots.restart.turn
     _require(turn in RESTART_TURNS, "robots.restart.turn", turn, f"one of {RESTART_TURNS}")
+    rotate = robots.restart.rotate_deg
+    low = 0 if turn == "road" else 1
+    _require(
+        low <= rotate <= 180,
+        "robots.restart.rotate_deg",
+        rotate,
+        f"in [{low}, 180] degrees" + (" (the clockwise restart steps by it)" if low else ""),
+    )
     _require(robots.contact in CONTACTS, "robots.contact", robots.contact, f"one of {CONTACTS}")
 
 
@@ -581,6 +589,7 @@ def _check_memory(cfg: Any) -> None:
 
 
 def _check_run(run: Any, window: int) -> None:
+    _require(str(run.dir).strip() != "", "run.dir", run.dir, "a folder (e.g. runs)")
     every = run.checkpoint_every
     _require(
         every >= 1 and every % window == 0,

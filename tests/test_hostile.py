@@ -23,6 +23,7 @@ from tests.conftest import TINY, mrbench
         ("~seed", "seed: missing"),
         ("train.steps=100000000000", "train.steps=100000000000 is not allowed: a size that fits"),
         ("agent.replay_capacity=10000000000", "agent.replay_capacity=10000000000"),
+        ("robots.restart.rotate_deg=-30", "robots.restart.rotate_deg=-30"),
     ],
 )
 def test_bad_overrides_are_one_line_and_write_nothing(
@@ -201,3 +202,14 @@ def test_device_cuda_without_a_driver_is_refused_without_torch(tmp_path: Path) -
 def test_a_run_dir_that_cannot_hold_folders_names_why(tmp_path: Path) -> None:
     done = mrbench(tmp_path, *TINY, runs=Path("/proc/nope"))
     assert done.returncode == 2 and "no folder can be made in /proc" in done.stderr
+
+
+def test_the_clockwise_restart_needs_a_turn_to_step_by(tmp_path: Path) -> None:
+    done = mrbench(tmp_path, *TINY, "world=clockwise", "robots.restart.rotate_deg=0")
+    assert done.returncode == 2 and "the clockwise restart steps by it" in done.stderr
+
+
+def test_an_empty_run_dir_is_refused(tmp_path: Path) -> None:
+    done = _cli("run", *TINY, "run.dir=", cwd=tmp_path)  # before: trained into the cwd
+    assert done.returncode == 2 and "run.dir='' is not allowed" in done.stderr
+    assert list(tmp_path.iterdir()) == []
