@@ -93,14 +93,15 @@ def test_run_table(exp: Experiment) -> pd.DataFrame:
 
 def training(exp: Experiment) -> pd.DataFrame:
     """Per condition, stage and robot: collisions with walls and robots per training
-    window, the share of windows it drove against s (mean progress < 0: counterclockwise)
-    and its mean ε over the stage (frozen robots act greedily: ε 0)."""
+    window (`robot`: the contacts it was charged with; `made`: those it moved into, – where
+    the trials did not count them), the share of windows it drove against s (mean progress
+    < 0: counterclockwise) and its mean ε over the stage (frozen robots act greedily: ε 0)."""
     rows = []
     for cond in exp.conditions.values():
         agents = list(cond.trials[0].config["robots"]["agents"])
         for stage in _stages(cond):
             for a in agents:
-                wall, robot, eps, against = [], [], [], []
+                wall, robot, made, eps, against = [], [], [], [], []
                 for t in cond.trials:
                     tr = t.train[t.train["stage"] == stage]
                     tr = tr[_present(tr, a)]
@@ -108,6 +109,7 @@ def training(exp: Experiment) -> pd.DataFrame:
                         continue
                     wall.append(_column(tr, f"wall_{a}").mean())
                     robot.append(_column(tr, f"robot_{a}").mean())
+                    made.append(_column(tr, f"made_{a}").mean())  # NaN: not counted then
                     eps.append(_column(tr, f"epsilon_{a}").mean())
                     progress = _column(tr, f"progress_{a}")
                     against.append(np.nan if progress.isna().all() else 100 * (progress < 0).mean())
@@ -121,6 +123,7 @@ def training(exp: Experiment) -> pd.DataFrame:
                             "windows": len(tr),
                             "wall / window": band(wall),
                             "robot / window": band(robot),
+                            "made / window": band(made),
                             "against s %": band(against),
                             "mean ε": f"{np.mean(eps):.3f}"
                             if _learning(cond, stage, a)
