@@ -43,7 +43,7 @@ def main() -> None:
 )
 def run(ctx: typer.Context) -> None:
     """Run trials with Hydra: `+experiment=curriculum` is the paper; any Hydra flag works."""
-    from mrbench.precheck import check_args
+    from mrbench.precheck import check_args, hydra_order
     from mrbench.store.runs import ConfigMismatch
 
     args = list(ctx.args)
@@ -60,7 +60,7 @@ def run(ctx: typer.Context) -> None:
     from mrbench.app import main as hydra_main  # torch, the simulator: only to run trials
     from mrbench.stop import COMMAND_PID, stop_with_the_workers
 
-    sys.argv = ["mrbench run", *args]
+    sys.argv = ["mrbench run", *hydra_order(args)]
     os.environ[COMMAND_PID] = str(os.getpid())  # a trial in another process is a worker's
     signal.signal(signal.SIGTERM, stop_with_the_workers)
     hydra_main()

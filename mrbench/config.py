@@ -213,9 +213,36 @@ CAMERA_BACKENDS: Final = ("pybullet", "raycast")
 # --- composition -----------------------------------------------------------------------
 
 
-def group_options(group: str) -> list[str]:
-    """The options a user may pick for a config group (files starting with `_` are parts)."""
-    return sorted(p.stem for p in (CONF_DIR / group).glob("*.yaml") if not p.stem.startswith("_"))
+def search_dirs(overrides: list[str] | tuple[str, ...] = ()) -> list[Path]:
+    """The config folders a composition reads: the package's, then each a user added with
+    `hydra.searchpath=[DIR, file://DIR, …]` (what `mrbench run --config-dir DIR` becomes)."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    dirs = [CONF_DIR]
+    for item in overrides:
+        if item.lstrip("+").partition("=")[0] != "hydra.searchpath":
+            continue
+        try:  # Hydra's own parser: a sweep's jobs escape the ':' of file://
+            value = OverridesParser.create().parse_override(item.lstrip("+")).value()
+        except HydraException:
+            continue  # Hydra's compose refuses it with its own message
+        for entry in value if isinstance(value, list) else [value]:
+            entry = str(entry)
+            if entry and not entry.startswith("pkg://"):  # a package's: Hydra finds those
+                dirs.append(Path(entry.removeprefix("file://")).expanduser())
+    return dirs
+
+
+def group_options(group: str, dirs: list[Path] | None = None) -> list[str]:
+    """The options a user may pick for a config group in `dirs` (the package's by default;
+    files starting with `_` are parts)."""
+    found = {
+        p.stem
+        for d in dirs or [CONF_DIR]
+        for p in (d / group).glob("*.yaml")
+        if not p.stem.startswith("_")
+    }
+    return sorted(found)
 
 
 def groups_help() -> str:
@@ -233,11 +260,12 @@ OmegaConf.register_new_resolver("mrbench_groups", groups_help, replace=True)
 
 
 def _check_group_choices(overrides: list[str]) -> None:
+    dirs = search_dirs(overrides)
     for item in overrides:
         key, sep, value = item.lstrip("+~").partition("=")
-        if not sep or "." in key or "/" in key or not (CONF_DIR / key).is_dir():
+        if not sep or "." in key or "/" in key or not any((d / key).is_dir() for d in dirs):
             continue
-        allowed = group_options(key)
+        allowed = group_options(key, dirs)
         if value not in allowed:
             raise ConfigError(f"{key}: unknown option {value!r}; allowed: {', '.join(allowed)}")
 

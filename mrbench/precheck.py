@@ -46,7 +46,40 @@ def split_args(args: list[str]) -> Args:
             f"unknown option {unknown[0]}; Hydra's flags: {', '.join(_flags(parser))}"
         )
     quiet = ns.help or ns.hydra_help or ns.cfg or ns.info or ns.shell_completion
-    return Args(list(ns.overrides), bool(ns.multirun), not quiet)
+    overrides = list(ns.overrides)
+    if ns.config_dir:  # Hydra adds it to the search path; the checks compose as Hydra will
+        folder = Path(ns.config_dir).expanduser().absolute()
+        if not folder.is_dir():
+            raise ConfigError(f"--config-dir {ns.config_dir}: no such folder")
+        overrides = _with_search_path(overrides, folder)
+    return Args(overrides, bool(ns.multirun), not quiet)
+
+
+def hydra_order(args: list[str]) -> list[str]:
+    """`args` with Hydra's flags first and the overrides after them: `@hydra.main`'s parser
+    takes overrides only in one run (`A --config-dir D B` would leave B unrecognised)."""
+    parser = get_args_parser()
+    parser.exit_on_error = False
+    ns, _ = parser.parse_known_intermixed_args(args)
+    overrides = list(ns.overrides)
+    flags, left = [], list(overrides)
+    for a in args:
+        if left and a == left[0]:
+            left.pop(0)
+        else:
+            flags.append(a)
+    return [*flags, *overrides]
+
+
+def _with_search_path(overrides: list[str], folder: Path) -> list[str]:
+    """`overrides` with `folder` in `hydra.searchpath` (first, as `--config-dir` puts it)."""
+    for n, item in enumerate(overrides):
+        key, sep, value = item.partition("=")
+        if key.lstrip("+") == "hydra.searchpath" and sep:
+            rest = value.strip().strip("[]")
+            joined = f"file://{folder}" + (f",{rest}" if rest else "")
+            return [*overrides[:n], f"hydra.searchpath=[{joined}]", *overrides[n + 1 :]]
+    return [*overrides, f"hydra.searchpath=[file://{folder}]"]
 
 
 def _flags(parser: argparse.ArgumentParser) -> list[str]:

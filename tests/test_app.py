@@ -391,3 +391,33 @@ def test_an_unusable_run_dir_is_one_line_and_nothing_is_written(tmp_path: Path) 
     (line,) = result.stderr.strip().splitlines()
     assert line.startswith("mrbench: error: run.dir=/proc/nope")
     assert not (tmp_path / "outputs").exists()
+
+
+def test_a_users_own_option_file_runs_from_config_dir_or_searchpath(tmp_path: Path) -> None:
+    """A curriculum of the user's own, in a folder of their own: `--config-dir` (run, sweeps
+    too) and `hydra.searchpath` (every command that composes)."""
+    mine = tmp_path / "myconf" / "curriculum"
+    mine.mkdir(parents=True)
+    (mine / "my_own.yaml").write_text(
+        "name: my_own\nscale: 1.0\nhand_over: last\n"
+        "stages:\n  - {name: all, steps: null, present: null, learning: null}\n"
+    )
+    conf = str(tmp_path / "myconf")
+    done = mrbench(tmp_path, *TINY, "--config-dir", conf, "curriculum=my_own")
+    assert done.returncode == 0, done.stderr[-1500:]
+    done = mrbench(tmp_path, "-m", *TINY, "--config-dir", conf, "curriculum=my_own,none")
+    assert done.returncode == 0, done.stderr[-1500:]
+    folders = sorted(p.parent.name for p in (tmp_path / "runs" / "tiny").glob("*/seed=1"))
+    assert folders == ["curriculum=my_own", "curriculum=none"]
+    done = mrbench(tmp_path, *TINY, f"hydra.searchpath=[file://{conf}]", "curriculum=my_own")
+    assert done.returncode == 0 and "skipped" in done.stdout  # the same trial, already done
+    command = [sys.executable, "-m", "mrbench.cli", "arena", f"hydra.searchpath=[{conf}]"]
+    arena = subprocess.run(
+        [*command, "curriculum=my_own", "--out", str(tmp_path / "a.png")],
+        capture_output=True,
+        text=True,
+    )
+    assert arena.returncode == 0, arena.stderr
+    # without the folder the option is unknown, and says which are known
+    done = mrbench(tmp_path, *TINY, "curriculum=my_own")
+    assert done.returncode == 2 and "unknown option 'my_own'" in done.stderr
