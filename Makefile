@@ -8,7 +8,7 @@ STAMP   := $(VENV)/.installed
 .PHONY: help setup test test-all lint format clean arena smoke reproduce report report-runs archive bench
 
 help:  ## list the targets
-	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  %-10s %s\n", $$1, $$2}'
+	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  %-12s %s\n", $$1, $$2}'
 
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -43,15 +43,15 @@ arena: setup  ## draw the default world to reports/arena.png
 smoke: setup  ## the smoke experiment: the whole pipeline at toy size (about a minute)
 	$(BIN)/mrbench run +experiment=smoke
 
-reproduce: setup  ## the paper: 10 seeds x {no curriculum, curriculum} into runs/, then the report
+reproduce: setup  ## the paper: 10 seeds x {no curriculum, curriculum} into runs/, its report into reports/runs/
 	$(BIN)/mrbench run +experiment=curriculum
-	$(BIN)/mrbench report runs/curriculum --out reports
+	$(BIN)/mrbench report runs/curriculum --out reports/runs
 
 report: setup  ## rebuild reports/<experiment>/ from the committed trials in results/ (the paper's)
 	$(BIN)/mrbench report results --out reports
 
-report-runs: setup  ## rebuild reports/<experiment>/ from your own trials in runs/
-	$(BIN)/mrbench report runs --out reports
+report-runs: setup  ## your own trials in runs/ reported into reports/runs/<experiment>/ (not the committed reports)
+	$(BIN)/mrbench report runs --out reports/runs
 
 archive: setup  ## copy runs/'s complete trials' small files into results/ (to commit them)
 	$(BIN)/mrbench archive runs results

@@ -3,7 +3,7 @@ gamma: 0.95               # SPEC §2
 target_update: 100        # C, in updates (eq. 2); SPEC §2: learned the lone slow robot faster than 500
 batch_size: 32            # §4.1
 replay_capacity: 100000   # §4.1
-# bf16 (default): the update's forward and backward of the online network run their
+# bf16: the update's forward and backward of the online network run their
 # convolutions under bf16 autocast (fp32 head, loss and master weights); acting and the
 # target network's TD targets stay fp32. Measured, slow robot alone, 10,000 steps, mean
 # test-run steps over the evaluations from step 5,000 on (evaluations >= 400 of 11), seeds

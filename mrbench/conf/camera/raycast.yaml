@@ -1,4 +1,4 @@
-# The pybullet camera's model, ray-cast in numpy for every robot of every world in one call
+# The pybullet camera's model, ray-cast in float32 torch for every robot of every world in one call
 # (issue 6); tests/test_raycast.py holds it to >= 99.5 % pixel agreement with `pybullet`.
 defaults:
   - pybullet

@@ -2,8 +2,8 @@
 # values of DQN which were acquired through the initial learning" taken as its
 # best-evaluated network of stage 1, not its last. Its last solo evaluations on seeds 0–5
 # scored 77.7 / 77.0 / 500 / 469.4 / 500 / 74.8 steps, its best 500 / 180.1 / 500 / 500 /
-# 500 / 124.5 (results/curriculum; Spearman ρ of the last one with the curriculum's final
-# score: 0.23 over the 6 seeds, README Results).
+# 500 / 124.5 (results/curriculum; the report's hand-over table sets each beside the
+# curriculum's final score).
 defaults:
   - slow_first
   - _self_
