@@ -1,5 +1,6 @@
+# "SPEC §1" (the paper's numbers) and "SPEC §2" (our defaults where it is silent): docs/assumptions.md
 # mrbench primary config: `mrbench run [OVERRIDES…]` composes it with Hydra; each group
-# below is one axis of variation (SPEC §3). Experiments (conf/experiment/) are diffs on it.
+# below is one axis of variation. Experiments (conf/experiment/) are diffs on it.
 defaults:
   - arena: ring
   - robots: paper
