@@ -518,3 +518,20 @@ def test_a_trial_given_twice_counts_once(store: Path, tmp_path: Path) -> None:
     exp = load([store, copy, store / "exp"])["exp"]
     assert exp.conditions["curriculum=none"].seeds == [0, 1]
     assert sum("counted once" in why for _, why in exp.excluded) == 4  # the copy's 4 trials
+
+
+def test_conditions_are_labelled_and_coloured_by_what_differs(store: Path, tmp_path: Path) -> None:
+    from mrbench.report import figures
+
+    variant = store / "exp" / "arena=oval,curriculum=none,robots=equal"
+    (store / "exp" / "curriculum=slow_first").rename(variant)  # any trials, another name
+    exp = load([store])["exp"]
+    labels = {c.name: figures.label(c) for c in exp.conditions.values()}
+    assert labels["curriculum=none"] == "without curriculum"  # the paper's name stays
+    assert labels[variant.name] == "with curriculum, arena=oval, robots=equal"
+    colours = figures.colours(exp)
+    assert colours["curriculum=none"] == "tab:blue"
+    assert colours[variant.name] not in (None, "tab:blue", "tab:red")
+    report(exp, tmp_path / "out")
+    fig9 = pd.read_csv(tmp_path / "out" / "fig9_curriculum.csv")
+    assert set(fig9["condition"]) == set(labels.values())
