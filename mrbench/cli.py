@@ -92,12 +92,24 @@ def report(
     out: Annotated[
         Path, typer.Option(help="where the report goes, one folder per experiment")
     ] = Path("reports"),
+    set_: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--set", help="a report setting KEY=VALUE (conf/report/paper.yaml), e.g. alpha=0.1"
+        ),
+    ] = None,
 ) -> None:
     """Regenerate the paper's figures and a summary with statistics from run folders."""
     from mrbench.report.aggregate import ReportError, load
 
     if out.exists() and not out.is_dir():
         raise fail(f"--out {out}: a file, not a folder")
+    from mrbench.report.settings import configure
+
+    try:
+        configure(set_ or [])
+    except ConfigError as err:
+        raise fail(str(err)) from None
     try:
         experiments = load(runs_dirs or [Path("runs")])
     except ReportError as err:

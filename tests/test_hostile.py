@@ -213,3 +213,19 @@ def test_an_empty_run_dir_is_refused(tmp_path: Path) -> None:
     done = _cli("run", *TINY, "run.dir=", cwd=tmp_path)  # before: trained into the cwd
     assert done.returncode == 2 and "run.dir='' is not allowed" in done.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+def test_report_settings_can_be_set_and_bad_ones_are_refused(
+    tiny_runs: Path, tmp_path: Path
+) -> None:
+    done = _cli("report", tiny_runs, "--out", tmp_path / "a", "--set", "alpha=0.2")
+    assert done.returncode == 0, done.stderr[-800:]
+    assert "- `alpha`: 0.2" in (tmp_path / "a" / "tiny" / "summary.md").read_text()
+    for item, named in (
+        ("nope=1", "not a report setting"),
+        ("alpha=x", "float expected"),
+        ("final_evals=0", "final_evals=0 is not allowed"),
+    ):
+        done = _cli("report", tiny_runs, "--out", tmp_path / "b", "--set", item)
+        assert done.returncode == 2 and named in done.stderr, (item, done.stderr)
+        assert not (tmp_path / "b").exists()
