@@ -22,6 +22,32 @@ def test_defaults_are_the_papers() -> None:
     assert cfg.robots.sensors.count == 8
 
 
+def test_every_number_the_paper_fixes_is_pinned_where_it_is_composed() -> None:
+    """SPEC §1 (docs/assumptions.md) as composed, the paper's experiment included; and the
+    first world's rules, which the archived trials ran with, as the defaults."""
+    cfg = compose()
+    assert [list(a) for a in cfg.robots.actions] == [  # §3.2
+        [0.048, 0.0, 0.0],
+        [0.032, 0.0, 0.0],
+        [0.016, 0.0, 0.0],
+        [0.027, 0.0012, -5.2],
+        [0.027, -0.0012, 5.2],
+    ]
+    agent = cfg.agent
+    assert (agent.batch_size, agent.replay_capacity, agent.warmup) == (32, 100_000, 500)  # §4.1
+    assert (agent.epsilon.start, agent.epsilon.end, agent.epsilon.steps) == (0.1, 0.0, 12_500)
+    net = agent.network
+    assert (net.filters, net.kernel, net.pool) == (32, 8, 2)  # §4.1
+    assert (cfg.train.window, cfg.train.eval_every, cfg.train.eval_runs) == (500, 500, 10)
+    assert cfg.test.max_steps == 500 and cfg.test.heading == "clockwise"  # §4.1
+    # SPEC §2, the defaults the archived trials ran with
+    assert (agent.gamma, agent.target_update, cfg.train.steps) == (0.95, 100, 30_000)
+    assert (cfg.robots.restart.turn, cfg.robots.contact, net.cover_all) == ("road", "both", False)
+    paper = compose(["+experiment=curriculum", "curriculum=slow_first"])
+    assert [s.steps for s in paper.curriculum.stages][:2] == [10_000, 6_000]  # §4.2
+    assert paper.agent.precision == "fp32" and paper.train.steps == 30_000
+
+
 @pytest.mark.parametrize("arena", group_options("arena"))
 @pytest.mark.parametrize("robots", group_options("robots"))
 def test_every_option_composes(arena: str, robots: str) -> None:

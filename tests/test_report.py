@@ -535,3 +535,27 @@ def test_conditions_are_labelled_and_coloured_by_what_differs(store: Path, tmp_p
     report(exp, tmp_path / "out")
     fig9 = pd.read_csv(tmp_path / "out" / "fig9_curriculum.csv")
     assert set(fig9["condition"]) == set(labels.values())
+
+
+@pytest.mark.parametrize(
+    ("with_scores", "without_scores", "verdict"),
+    [
+        ([300, 310, 320, 330], [100, 110, 120, 130], "reproduced"),
+        ([100, 110, 120, 130], [300, 310, 320, 330], "not reproduced"),
+        ([100, 310, 120, 330], [300, 110, 320, 130], "inconclusive"),
+    ],
+)
+def test_verdict_c_follows_the_seeds_learning_areas(
+    tmp_path: Path, with_scores: list[int], without_scores: list[int], verdict: str
+) -> None:
+    """4 seeds against 4: Mann–Whitney's smallest two-sided p is 2/70 = 0.029 < 0.05."""
+    from mrbench.report.summary import verdict_curriculum
+
+    for seed in range(4):
+        make_trial(tmp_path, "curriculum=slow_first", seed, [1], [1], [with_scores[seed]])
+        make_trial(tmp_path, "curriculum=none", seed, [1], [1], [without_scores[seed]])
+    exp = load([tmp_path])["exp"]
+    got, numbers = verdict_curriculum(
+        exp.conditions["curriculum=slow_first"], exp.conditions["curriculum=none"]
+    )
+    assert got == verdict, numbers

@@ -232,3 +232,27 @@ def test_a_window_counts_a_contact_once_and_who_made_it() -> None:
     window.add({"slow": -20.0, "fast_1": -20.0}, infos, {"slow": 0.0, "fast_1": 0.0}, {}, 0)
     row = window.row()
     assert (row["robot"], row["contacts"], row["made_fast_1"], row["made_slow"]) == (2, 1, 1, 0)
+
+
+def test_the_overtake_counter_by_hand() -> None:
+    from mrbench.trial.metrics import Overtakes
+
+    lap = 6.8
+    counter = Overtakes({"fast_1": 1.0, "slow": 0.5}, lap)
+    counter.reset(_infos(0.0, 0.3))  # fast_1 0.3 m behind the slow robot
+    steps = [(0.2, 0.35), (0.4, 0.4), (0.45, 0.42)]  # level with it, then past: one pass
+    steps += [(0.46, 0.44), (0.47, 0.475), (0.5, 0.48)]  # jitter back and forth across the line
+    assert sum(counter.update(_infos(f, s)) for f, s in steps) == 1
+    # a lap ahead of it, fast_1 passes the slow robot again: a second overtake
+    assert counter.update(_infos(0.5 + lap + 0.1, 0.55)) == 1
+    assert counter.total == 2
+
+
+def test_a_slow_robot_gaining_on_a_fast_one_is_no_overtake() -> None:
+    from mrbench.trial.metrics import Overtakes
+
+    counter = Overtakes({"fast_1": 1.0, "slow": 0.5}, 6.8)
+    counter.reset(_infos(0.3, 0.0))  # the slow robot behind
+    for k in range(1, 10):
+        counter.update(_infos(0.3 + 0.001 * k, 0.05 * k))  # it passes fast_1, which crawls
+    assert counter.total == 0
