@@ -178,3 +178,31 @@ def test_the_frozen_slow_robot_acts_with_its_last_or_its_best_network(hand_over:
     assert _same(frozen, want)
     if hand_over == "best" and first_best != 2:
         assert not _same(frozen, hook.evaluated[-1][1])
+
+
+@pytest.mark.parametrize("contact", ["both", "maker"])
+def test_a_collision_in_training_shares_its_reward_back_and_starts_an_episode(
+    contact: str,
+) -> None:
+    """The loop's wiring, read back from each learner's replay memory (capacity 100 > 40
+    steps: nothing is overwritten). Wrong wirings this catches: no profit sharing at a
+    collision, the next transition not marked as an episode's start, a collision not
+    stored as terminal."""
+    cfg = tiny(f"robots.contact={contact}")
+    result = trial.run(cfg)
+    base = {*map(float, cfg.reward.far_by_action), float(cfg.reward.otherwise)}
+    beta = float(cfg.reward.profit_sharing.beta)
+    collisions = 0
+    for learner in result.learners.values():
+        memory = learner.replay
+        n = memory.count
+        for j in np.flatnonzero(memory.dones[:n]):
+            collisions += 1
+            assert memory.rewards[j] == cfg.reward.collision  # D, and terminal
+            if j + 1 < n:
+                assert memory.starts[j + 1]  # the restart begins a new episode
+            if j >= 1 and not memory.starts[j]:  # the step before, in the same episode
+                shared = memory.rewards[j - 1] - beta * cfg.reward.collision
+                assert float(memory.rewards[j - 1]) not in base
+                assert any(abs(shared - b) < 1e-4 for b in base), memory.rewards[j - 1]
+    assert collisions >= 3  # the tiny trial's robots do collide
