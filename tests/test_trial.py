@@ -206,3 +206,49 @@ def test_a_collision_in_training_shares_its_reward_back_and_starts_an_episode(
                 assert float(memory.rewards[j - 1]) not in base
                 assert any(abs(shared - b) < 1e-4 for b in base), memory.rewards[j - 1]
     assert collisions >= 3  # the tiny trial's robots do collide
+
+
+def test_each_curriculum_stage_in_the_loop_acts_stores_and_updates_as_the_paper_says() -> None:
+    """slow_first (tiny: slow alone 20 steps, frozen 12, then all): in stage 2 the slow
+    robot acts greedily with its stage-1 network, stores nothing, updates nothing, and its
+    ε does not move; the fast robots learn; in stage 3 everyone learns. Wrong wirings this
+    catches: a frozen robot exploring, storing or updating; a fast robot not learning."""
+
+    class Watch(trial.Hook):
+        def __init__(self) -> None:
+            self.rows: list[dict] = []
+            self.before: dict = {}  # the observations the step's actions were chosen from
+
+        def on_stage(self, t: trial.Trial) -> None:
+            self.before = t.obs
+
+        def on_step(self, t: trial.Trial, actions: dict, infos: dict) -> None:
+            slow = t.learners["slow"]
+            greedy = int(slow.greedy(self.before["slow"][None])[0]) if "slow" in actions else -1
+            self.rows.append(
+                {
+                    "stage": t.stage.name,
+                    "slow_stored": slow.replay.count,
+                    "slow_updates": slow.updates,
+                    "slow_epsilon": slow.epsilon,
+                    "slow_weights": float(sum(p.sum() for p in slow.q.parameters())),
+                    "slow_greedy": actions.get("slow", -1) == greedy,
+                    "slow_draws": str(slow.rng.bit_generator.state["state"]),  # ε's coin
+                    "fast_stored": t.learners["fast_1"].replay.count,
+                }
+            )
+            self.before = t.obs
+
+    watch = Watch()
+    trial.run(tiny("curriculum=slow_first"), watch)
+    rows = pd.DataFrame(watch.rows)
+    frozen = rows[rows["stage"] == "slow_frozen"]
+    assert len(frozen) == 12
+    for column in ("slow_stored", "slow_updates", "slow_epsilon", "slow_weights", "slow_draws"):
+        assert frozen[column].nunique() == 1, column  # nothing of the slow robot moves
+    assert frozen["slow_greedy"].all()
+    assert frozen["fast_stored"].is_monotonic_increasing and frozen["fast_stored"].nunique() == 12
+    last = rows[rows["stage"] == "all_learning"]
+    assert last["slow_stored"].is_monotonic_increasing and last["slow_stored"].nunique() == len(
+        last
+    )
