@@ -97,6 +97,22 @@ def test_restart_backs_up_and_turns_toward_the_road(world_at) -> None:
     assert math.degrees(yaw) == pytest.approx(90 - 30)
 
 
+@pytest.mark.parametrize(("yaw", "turned"), [(60.0, 30.0), (120.0, 150.0)])
+def test_restart_turns_toward_the_half_that_shows_more_road(
+    world_at, yaw: float, turned: float
+) -> None:
+    # On the top straight facing 30° off the wall's normal: the corridor runs away on the
+    # side the robot leans to, and that half of its image shows ~4x the road (measured:
+    # 60 against 267 pixels at 60°, the mirror at 120°). Not the tie rule: reversed, it fails.
+    world = world_at([(0.0, 0.6, math.radians(yaw))], ["fast_1"])
+    image = world.camera.image(world.poses, 0)
+    half = image.shape[1] // 2
+    left, right = (image[:, :half] == 255).sum(), (image[:, -half:] == 255).sum()
+    assert (right > 2 * left) if yaw < 90 else (left > 2 * right)
+    world.restart(0)
+    assert math.degrees(world.poses[0, 2]) == pytest.approx(turned)
+
+
 def test_restart_backs_up_less_when_something_is_behind(world_at) -> None:
     world = world_at([(-0.6, 0.888, math.pi / 2), (-0.6, 0.888 - 0.22 - 0.05, 0.0)])
     world.restart(0)
