@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 
 .DEFAULT_GOAL := help
-.PHONY: help setup test test-all lint format clean arena smoke reproduce report report-runs archive bench
+.PHONY: help setup test test-all lint format clean arena smoke reproduce report report-runs archive bench mutate
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  %-12s %s\n", $$1, $$2}'
@@ -55,6 +55,9 @@ report-runs: setup  ## your own trials in runs/ reported into reports/runs/<expe
 
 archive: setup  ## copy runs/'s complete trials' small files into results/ (to commit them)
 	$(BIN)/mrbench archive runs results
+
+mutate: setup  ## named wrong changes against the tests that should catch them (reports/dev/mutations.json; minutes)
+	$(BIN)/python tools/mutations.py
 
 bench: setup  ## measure the real code's speed and project the paper experiment (reports/bench.json)
 	$(BIN)/mrbench bench --json reports/bench.json
