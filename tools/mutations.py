@@ -139,6 +139,14 @@ MUTATIONS = (
 )
 
 EQUIVALENT: dict[str, str] = {}  # mutation name → why it cannot change behaviour
+# The copy itself must pass: the same harness with no change at all, on these tests.
+CONTROL = Mutation(
+    "control: no change",
+    "mrbench/learn/dqn.py",
+    "        return self.learn_steps > self.warmup",
+    "        return self.learn_steps > self.warmup",
+    ("tests/test_rules.py", "tests/test_config.py", "tests/test_dqn.py"),
+)
 
 
 def run_one(m: Mutation, python: str) -> dict[str, object]:
@@ -182,6 +190,10 @@ def main() -> int:
     (then nothing is written)."""
     only = sys.argv[1] if len(sys.argv) > 1 else None
     out = ROOT / "reports" / "dev" / "mutations.json"
+    control = run_one(CONTROL, sys.executable)
+    if control["status"] == "caught":
+        print("the unchanged copy fails its tests: no score", file=sys.stderr)
+        return 2
     rows = []
     for m in (m for m in MUTATIONS if only is None or only in m.name):
         row = run_one(m, sys.executable)
@@ -189,7 +201,13 @@ def main() -> int:
         rows.append(row)
     caught = sum(r["status"] == "caught" for r in rows)
     judged = sum(r["status"] in ("caught", "equivalent") for r in rows)
-    score = {"caught": caught, "of": len(rows), "caught_or_equivalent": judged, "mutations": rows}
+    score = {
+        "caught": caught,
+        "of": len(rows),
+        "caught_or_equivalent": judged,
+        "control": control,
+        "mutations": rows,
+    }
     if only is None:
         out.write_text(json.dumps(score, indent=2) + "\n")
     print(f"{caught} of {len(rows)} caught ({judged} with the equivalent ones)")
