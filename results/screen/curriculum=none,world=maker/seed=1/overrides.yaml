@@ -1,0 +1,4 @@
+- seed=1
+- world=maker
+- +experiment=screen
+- run.dir=/work/runs-screen
