@@ -162,7 +162,7 @@ def test_the_raw_images_of_both_cameras_agree() -> None:
         views = np.array([(*p[:2], p[2] + rng.uniform(-math.pi, math.pi)) for p in poses])
         raw = [w.camera.raw_views(views[:, None], 0) for w in worlds]  # (20, H, W) each
         assert np.mean(raw[0] == raw[1]) >= 0.99
-        assert np.any(raw[0] == 63)
+        assert np.any(raw[0] == cfg.camera.pixels.island)
     finally:
         for world in worlds:
             world.close()

@@ -34,6 +34,7 @@ import torch
 
 from mrbench.sim.arena import Arena
 from mrbench.sim.optics import vertical_fov_deg
+from mrbench.sim.rules import ISLAND_PIXEL
 
 Tensor = torch.Tensor
 MISS = 1e30  # a distance that stands for "never" (finite: no inf − inf)
@@ -60,7 +61,7 @@ class RaycastCamera:
         self.near, self.far = float(cfg.near), float(cfg.far)
         px = cfg.pixels  # uint8 arithmetic composes the image: wrap-around is intended
         self.other = np.uint8(px.other)
-        self.island = np.uint8(px.get("island", 63))
+        self.island = np.uint8(px.get("island", ISLAND_PIXEL))
         self.robot_minus_other = np.uint8((int(px.robot) - int(px.other)) % 256)
         self.road_minus_other = np.uint8((int(px.road) - int(px.other)) % 256)
         pitch = math.radians(cfg.pitch_deg)

@@ -31,7 +31,6 @@ class Overtakes:
         self.length = length
         self.origin: dict[str, float] = {}
         self.best: dict[tuple[str, str], int] = {}
-        self.base: dict[tuple[str, str], int] = {}
         self.last: dict[str, float] = {}  # each robot's unwrapped s at the previous step
         self.counted = 0  # overtakes since the reset
 
@@ -41,7 +40,7 @@ class Overtakes:
         self.last = {a: info["s"] for a, info in infos.items()}
         self.counted = 0
         for pair in self.pairs:
-            self.base[pair] = self.best[pair] = self._floor(pair, infos)
+            self.best[pair] = self._floor(pair, infos)
 
     def _floor(self, pair: tuple[str, str], infos: dict[str, dict]) -> int:
         f, s = pair
@@ -66,7 +65,6 @@ class Overtakes:
         return {
             "origin": dict(self.origin),
             "best": [self.best[p] for p in self.pairs],
-            "base": [self.base[p] for p in self.pairs],
             "last": dict(self.last),
             "counted": self.counted,
         }
@@ -74,7 +72,6 @@ class Overtakes:
     def load_state_dict(self, state: dict[str, Any]) -> None:
         self.origin = dict(state["origin"])
         self.best = dict(zip(self.pairs, state["best"], strict=True))
-        self.base = dict(zip(self.pairs, state["base"], strict=True))
         self.last = dict(state["last"])
         self.counted = int(state["counted"])
 
