@@ -473,7 +473,7 @@ def test_a_trial_that_counted_its_contacts_is_read_as_counted(tmp_path: Path) ->
 def test_the_screen_sets_each_reading_beside_the_first_world_on_its_seeds(tmp_path: Path) -> None:
     runs = tmp_path / "runs"
     for seed, steps in ((0, [100, 100, 100, 100]), (1, [200, 200, 200, 200])):
-        make_trial(
+        first = make_trial(
             runs,
             "curriculum=none",
             seed,
@@ -482,6 +482,9 @@ def test_the_screen_sets_each_reading_beside_the_first_world_on_its_seeds(tmp_pa
             steps,
             experiment="curriculum",
         )
+        train = pd.read_csv(first / "train.csv")
+        train["progress_slow"] = 0.01  # every window along s
+        train.to_csv(first / "train.csv", index=False)
         folder = make_trial(
             runs,
             "curriculum=none",
@@ -626,6 +629,10 @@ def test_the_paper_world_is_reported_beside_the_first_world(tmp_path: Path) -> N
         "- `paper_world` − `curriculum`, without curriculum, seeds 0, 1: final score "
         "200.0 [200.0, 200.0] (n = 2) steps, higher on 2 of 2"
     ) in summary
+    assert (  # these trials recorded no progress: not 0 % counterclockwise
+        "| three-robot training windows with a robot driving counterclockwise, % | "
+        "`paper_world` | – | – | – |"
+    ) in summary
     drawn = pd.read_csv(tmp_path / "pw" / "worlds.csv")
     steps = drawn[drawn["what"] == "test-run steps"].groupby("experiment")["mean"].mean()
     assert steps.to_dict() == {"curriculum": 150.0, "paper_world": 350.0}
@@ -643,3 +650,96 @@ def test_one_seed_per_condition_sizes_no_power_and_prints_no_nan(tmp_path: Path)
     summary = (tmp_path / "out" / "summary.md").read_text()
     assert "- power: needs at least 2 seeds per condition" in summary
     assert "sd nan" not in summary and "nan seeds" not in summary
+
+
+def _staged(folder: Path, seed: int, paper: bool) -> None:
+    """Give a make_trial folder four 5,000-step windows with per-robot columns: the
+    curriculum's stages where it has them, and (paper world) who ended each test run."""
+    train = pd.read_csv(folder / "train.csv")
+    train["steps"] = 5000
+    nan = np.nan
+    if "slow_first" in folder.parent.name:
+        train["stage"] = ["slow_alone", "slow_alone", "slow_frozen", "all_learning"]
+        train["present"] = ["slow", "slow", AGENTS, AGENTS]
+        train["steps"] = [2500, 2500, 5000, 5000]
+        train["wall_slow"] = [
+            3,
+            1,
+            100,
+            2,
+        ]  # its first 10,000 learning steps: 3, 1, 2 (frozen: 100)
+        columns = {"wall_fast_1": [nan, nan, 2, 50], "wall_fast_2": [nan, nan, 4, 50]}
+        train["progress_fast_1"] = [nan, nan, -1, 1]  # three-robot windows: 1 of 2 against s
+    else:
+        train["wall_slow"] = [6 + seed, 4 + seed, 50, 50]
+        columns = {"wall_fast_1": [8, 50, 50, 50], "wall_fast_2": [4, 50, 50, 50]}
+        train["progress_fast_1"] = [1, -1, 1, 1]  # 1 of 4 against s
+    for name, values in columns.items():
+        train[name] = values
+        train[name.replace("wall", "robot")] = [v / 2 for v in values]
+    for a in ("slow", "fast_2"):
+        train[f"progress_{a}"] = train["progress_fast_1"].abs()
+    train.to_csv(folder / "train.csv", index=False)
+    if paper:
+        evals = pd.read_csv(folder / "eval.csv")
+        evals["end"] = "robot"
+        evals["ended_by"] = ["fast_1", "fast_2+slow"] * (len(evals) // 2)  # the slow robot: 1 of 2
+        evals["partner"] = ["slow", "fast_2+slow"] * (len(evals) // 2)
+        evals.to_csv(folder / "eval.csv", index=False)
+
+
+def test_the_reasons_for_c_are_set_side_by_side_paired_by_seed(tmp_path: Path) -> None:
+    # must catch: a robot's span taken from the wrong stage (6,000 for the slow robot), its
+    # frozen or absent windows counted, the difference taken without − with, the first
+    # world's fixed-order ends shown as if they were who made the contact
+    runs = tmp_path / "runs"
+    for experiment, world in (("curriculum", "first"), ("paper_world", "paper")):
+        for condition in ("curriculum=none", "curriculum=slow_first"):
+            for seed in (0, 1):
+                folder = make_trial(
+                    runs,
+                    condition,
+                    seed,
+                    [0] * 4,
+                    [0] * 4,
+                    [100 + 100 * seed] * 4,
+                    experiment=experiment,
+                    world=world,
+                )
+                _staged(folder, seed, world == "paper")
+    experiments = load([runs])
+    report(experiments["paper_world"], tmp_path / "pw", experiments["curriculum"], experiments)
+    summary = (tmp_path / "pw" / "summary.md").read_text()
+    rows = {
+        tuple(cells[1:3]): cells[3:6]
+        for line in summary.splitlines()
+        if line.startswith("| ") and len(cells := [c.strip() for c in line.split("|")]) == 7
+    }
+    first = (
+        "§4.2's first reason: the slow robot's wall collisions / window, its first learning steps"
+    )
+    # without: (6 + 4) / 2 + seed = 5, 6; with: (3 + 1 + 2) / 3 = 2 on both seeds
+    without, with_c, diff = rows[(first, "`paper_world`")]
+    assert without.startswith("5.5 [") and with_c == "2.0 [2.0, 2.0] (n = 2)"
+    assert diff.startswith("-3.5 [") and diff.endswith("higher on 0 of 2")
+    fast = (
+        "§4.2's second reason: the fast robots' wall collisions / window, their first "
+        "learning steps"
+    )
+    # their first 6,000 learning steps: one window; without (8 + 4) / 2, with (2 + 4) / 2
+    assert rows[(fast, "`curriculum`")][:2] == ["6.0 [6.0, 6.0] (n = 2)", "3.0 [3.0, 3.0] (n = 2)"]
+    contacts = fast.replace("wall collisions", "robot contacts charged")
+    assert rows[(contacts, "`curriculum`")][:2] == [
+        "3.0 [3.0, 3.0] (n = 2)",
+        "1.5 [1.5, 1.5] (n = 2)",
+    ]
+    ccw = "three-robot training windows with a robot driving counterclockwise, %"
+    assert rows[(ccw, "`paper_world`")][:2] == [
+        "25.0 [25.0, 25.0] (n = 2)",
+        "50.0 [50.0, 50.0] (n = 2)",
+    ]
+    ended = "late three-robot test runs the slow robot ended, %"
+    assert rows[(ended, "`curriculum`")] == ["–", "–", "–"]  # no `partner`: fixed order
+    assert rows[(ended, "`paper_world`")][0] == "50.0 [50.0, 50.0] (n = 2)"
+    area = "(c)'s measure: mean test-run steps over the three-robot evaluations"
+    assert rows[(area, "`paper_world`")][2].startswith("+0.0 [")  # same steps, same seeds

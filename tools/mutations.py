@@ -514,6 +514,41 @@ MUTATIONS = (
         "len(found) < 2",
         ("tests/test_report.py::test_the_paper_world_is_reported_beside_the_first_world",),
     ),
+    Mutation(
+        "reasons for (c): a robot's span from every stage, not those it learns in",
+        "mrbench/report/reasons.py",
+        'if s["steps"] and stages.learns(s, a)) for a in order',
+        'if s["steps"]) for a in order',
+        ("tests/test_report.py::test_the_reasons_for_c_are_set_side_by_side_paired_by_seed",),
+    ),
+    Mutation(
+        "reasons for (c): a robot's frozen windows counted as learning",
+        "mrbench/report/stages.py",
+        "    tr = tr[_present(tr, robot) & learning]",
+        "    tr = tr[_present(tr, robot)]",
+        ("tests/test_report.py::test_the_reasons_for_c_are_set_side_by_side_paired_by_seed",),
+    ),
+    Mutation(
+        "reasons for (c): the difference taken without − with",
+        "mrbench/report/reasons.py",
+        "paired(np.array([with_c[s] for s in seeds]), np.array([without[s] for s in seeds]))",
+        "paired(np.array([without[s] for s in seeds]), np.array([with_c[s] for s in seeds]))",
+        ("tests/test_report.py::test_the_reasons_for_c_are_set_side_by_side_paired_by_seed",),
+    ),
+    Mutation(
+        "reasons for (c): fixed-order ends read as who made the contact",
+        "mrbench/report/reasons.py",
+        '    if "partner" not in trial.evals:',
+        "    if False:",
+        ("tests/test_report.py::test_the_reasons_for_c_are_set_side_by_side_paired_by_seed",),
+    ),
+    Mutation(
+        "no progress recorded counts as 0 % counterclockwise",
+        "mrbench/report/collisions.py",
+        "    if not len(rows) or progress.empty:",
+        "    if not len(rows):",
+        ("tests/test_report.py::test_the_paper_world_is_reported_beside_the_first_world",),
+    ),
 )
 
 EQUIVALENT: dict[str, str] = {}  # mutation name → why it cannot change behaviour

@@ -110,7 +110,10 @@ def verdict_walls_then_robots(cond: Condition | None) -> tuple[str, str]:
 
 def counterclockwise_share(trial: TrialData) -> float:
     """The share of three-robot training windows in which some robot's mean progress along
-    the centre line was negative: it drove counterclockwise, against §4.1."""
+    the centre line was negative: it drove counterclockwise, against §4.1. NaN for a trial
+    that did not record progress."""
     rows = three_robot(trial)
     progress = rows.filter(like="progress_")
-    return float((progress < 0).any(axis=1).mean()) if len(rows) else float("nan")
+    if not len(rows) or progress.empty:
+        return float("nan")
+    return float((progress < 0).any(axis=1).mean())

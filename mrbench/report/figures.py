@@ -131,6 +131,12 @@ def eval_means(trial: TrialData) -> pd.DataFrame:
     return trial.means.copy()
 
 
+def area(trial: TrialData) -> float:
+    """Mean test-run steps over every evaluation with all robots: the area under the
+    trial's Fig. 9 curve, which verdict (c) compares (higher = learned faster)."""
+    return float(eval_means(trial).query("~solo")["steps"].mean())
+
+
 def _eval_means(trial: TrialData) -> pd.DataFrame:
     g = trial.evals.groupby("eval")
     df = g.agg(

@@ -46,13 +46,33 @@ def _learning(cond: Condition, stage: str, robot: str) -> bool:
     """Whether the robot learns in the stage (else it acts greedily, frozen)."""
     for s in cond.trials[0].config["curriculum"]["stages"]:
         if s["name"] == stage:
-            return s["learning"] is None or robot in s["learning"]
+            return learns(s, robot)
     return True
+
+
+def learns(stage: dict, robot: str) -> bool:
+    """Whether a curriculum stage (its config) trains the robot: `learning` null is all."""
+    return stage["learning"] is None or robot in stage["learning"]
 
 
 def _present(table: pd.DataFrame, robot: str) -> pd.Series:
     """Which rows (training windows) of a trial's table the robot was in the arena for."""
     return table["present"].astype(str).str.split(",").map(lambda p: robot in p)
+
+
+def ended_by(evals: pd.DataFrame, robot: str) -> pd.Series:
+    """Which test runs `robot` ended (a contact both robots made names both)."""
+    names = _column(evals, "ended_by", "").fillna("").astype(str).str.split("+")
+    return names.map(lambda n: robot in n)
+
+
+def own_windows(cond: Condition, trial: TrialData, robot: str, span: int | None) -> pd.DataFrame:
+    """The trial's training windows in which `robot` learned: the first `span` learning
+    steps of them (all of them for None). Windows where it is frozen or absent do not count."""
+    tr = trial.train
+    learning = tr["stage"].map(lambda st: _learning(cond, st, robot))
+    tr = tr[_present(tr, robot) & learning]
+    return tr if span is None else tr[tr["steps"].cumsum() <= span]
 
 
 def _stages(cond: Condition) -> list[str]:
@@ -75,9 +95,8 @@ def test_run_table(exp: Experiment) -> pd.DataFrame:
                 per_seed["steps"].append(ev["steps"].mean())
                 per_seed["evals"].append(ev["eval"].nunique())
                 ended = _column(ev, "ended_by", "").fillna("").astype(str)
-                makers = ended.str.split("+")  # a contact both robots made names both
                 for a in agents:
-                    by_a = makers.map(lambda names, a=a: a in names)
+                    by_a = ended_by(ev, a)
                     for kind in ("wall", "robot"):
                         share = (by_a & (ev["end"] == kind)).mean()
                         per_seed.setdefault(f"{a} ({kind}) %", []).append(100 * share)
@@ -216,11 +235,7 @@ def own_learning(exp: Experiment, spans: list[int]) -> pd.DataFrame:
             for span in [*spans, None]:
                 wall, robot = [], []
                 for t in cond.trials:
-                    tr = t.train
-                    learning = tr["stage"].map(lambda st, a=a, c=cond: _learning(c, st, a))
-                    tr = tr[_present(tr, a) & learning]
-                    if span is not None:
-                        tr = tr[tr["steps"].cumsum() <= span]
+                    tr = own_windows(cond, t, a, span)
                     if not tr.empty:
                         wall.append(_column(tr, f"wall_{a}").mean())
                         robot.append(_column(tr, f"robot_{a}").mean())

@@ -13,7 +13,16 @@ import numpy as np
 import pandas as pd
 from scipy.stats import spearmanr
 
-from mrbench.report import collisions, figures, retests, screen, stages, variants, worlds
+from mrbench.report import (
+    collisions,
+    figures,
+    reasons,
+    retests,
+    screen,
+    stages,
+    variants,
+    worlds,
+)
 from mrbench.report.aggregate import Condition, Experiment, TrialData
 from mrbench.report.settings import settings
 from mrbench.report.stats import (
@@ -124,8 +133,8 @@ def finals_by_seed(exp: Experiment) -> dict[str, dict[int, float]]:
 
 
 def learning_area(cond: Condition) -> np.ndarray:
-    """Per trial: mean test-run steps over every evaluation with all robots (higher = faster)."""
-    return np.array([figures.eval_means(t).query("~solo")["steps"].mean() for t in cond.trials])
+    """Per trial: `figures.area`, (c)'s measure (higher = faster)."""
+    return np.array([figures.area(t) for t in cond.trials])
 
 
 def steps_to_target(cond: Condition) -> dict[str, float]:
@@ -430,7 +439,10 @@ def _worlds_section(exp: Experiment, others: dict[str, Experiment]) -> list[str]
                 ],
             )
         )
-    return worlds.section(rows, found) if rows else []
+    if not rows:
+        return []
+    finals = {name: finals_by_seed(world) for name, world in found.items()}
+    return worlds.section(rows, found) + reasons.section(found, finals)
 
 
 def _ended_by_note(exp: Experiment) -> list[str]:

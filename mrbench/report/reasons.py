@@ -1,0 +1,196 @@
+"""Verdict (c) in each world, and what the stage tables say about why: the numbers that
+bear on the curriculum, with and without it, paired by seed within each world (a seed draws
+the same start poses and first networks in both conditions).
+
+§4.2 gives the curriculum two reasons: the slow robot needs long to learn the walls, so it
+learns alone first; and the fast robots learn better beside a slow robot whose policy does
+not change. Each has a row, counted in the robots' own learning steps over the part of
+training the curriculum changes (its fixed stages), beside (c)'s own measure, the way round
+the robots drove, and which robot ended the late test runs.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Final
+
+import numpy as np
+from scipy.stats import spearmanr
+
+from mrbench.report import figures, stages
+from mrbench.report.aggregate import Condition, Experiment, TrialData
+from mrbench.report.collisions import counterclockwise_share
+from mrbench.report.settings import settings
+from mrbench.report.stats import paired
+
+
+@dataclass(frozen=True)
+class Robots:
+    """Who is slow and who is fast, and each robot's learning steps in the curriculum's
+    fixed stages (10,000 for the slow robot alone, 6,000 for the fast ones beside it)."""
+
+    slow: str
+    fast: list[str]
+    spans: dict[str, int]
+
+
+@dataclass(frozen=True)
+class Measure:
+    what: str  # the row's name, with its unit
+    value: Callable[[Condition, TrialData, Robots], float]  # per trial; NaN: not recorded
+
+
+def _own(column: str, fast: bool) -> Callable[[Condition, TrialData, Robots], float]:
+    """Per window over each robot's first learning steps (its span), averaged over robots."""
+
+    def value(cond: Condition, trial: TrialData, robots: Robots) -> float:
+        names = robots.fast if fast else [robots.slow]
+        per_robot = []
+        for a in names:
+            values = stages.own_windows(cond, trial, a, robots.spans[a]).get(f"{column}_{a}")
+            per_robot.append(np.nan if values is None else values.mean())  # None: not recorded
+        return float(np.mean(per_robot))
+
+    return value
+
+
+def _late_ended_by_slow(cond: Condition, trial: TrialData, robots: Robots) -> float:
+    """% of the late three-robot test runs the slow robot ended; NaN where the trials
+    credited ends in a fixed order instead of to the robot that made the contact."""
+    if "partner" not in trial.evals:
+        return float("nan")
+    means = figures.eval_means(trial).query("~solo")
+    late = means.index[-settings().late(len(means)) :]
+    ev = trial.evals[trial.evals["eval"].isin(late)]
+    return float(100 * stages.ended_by(ev, robots.slow).mean())
+
+
+MEASURES: Final = (
+    Measure(
+        "(c)'s measure: mean test-run steps over the three-robot evaluations",
+        lambda cond, trial, robots: figures.area(trial),
+    ),
+    Measure(
+        "§4.2's first reason: the slow robot's wall collisions / window, its first learning steps",
+        _own("wall", fast=False),
+    ),
+    Measure(
+        "§4.2's second reason: the fast robots' wall collisions / window, their first "
+        "learning steps",
+        _own("wall", fast=True),
+    ),
+    Measure(
+        "§4.2's second reason: the fast robots' robot contacts charged / window, their first "
+        "learning steps",
+        _own("robot", fast=True),
+    ),
+    Measure(
+        "three-robot training windows with a robot driving counterclockwise, %",
+        lambda cond, trial, robots: 100 * counterclockwise_share(trial),
+    ),
+    Measure("late three-robot test runs the slow robot ended, %", _late_ended_by_slow),
+)
+
+
+def robots(exp: Experiment) -> Robots | None:
+    """The experiment's robots and the spans its curriculum gives them (None without a
+    curriculum with fixed stages)."""
+    agents = exp.trials[0].config["robots"]["agents"]
+    order = stages.by_speed(agents)
+    cond = _condition(exp, settings().paper_conditions[1])
+    if cond is None:
+        return None
+    plan = cond.trials[0].config["curriculum"]["stages"]
+    spans = {
+        a: sum(int(s["steps"]) for s in plan if s["steps"] and stages.learns(s, a)) for a in order
+    }
+    if not all(spans.values()):
+        return None
+    return Robots(order[0], order[1:], spans)
+
+
+def _condition(exp: Experiment, curriculum: str) -> Condition | None:
+    return next((c for c in exp.conditions.values() if c.curriculum == curriculum), None)
+
+
+def _per_seed(cond: Condition, measure: Measure, robots: Robots) -> dict[int, float]:
+    return {t.seed: measure.value(cond, t, robots) for t in cond.trials}
+
+
+def _cell(values: dict[int, float]) -> str:
+    recorded = [v for v in values.values() if not np.isnan(v)]
+    return f"{stages.band(recorded)} (n = {len(recorded)})" if recorded else "–"
+
+
+def _difference(with_c: dict[int, float], without: dict[int, float]) -> str:
+    seeds = sorted(s for s in set(with_c) & set(without) if not np.isnan(with_c[s] + without[s]))
+    if not seeds:
+        return "–"
+    if len(seeds) < 2:
+        return "– (needs 2 paired seeds)"
+    comp = paired(np.array([with_c[s] for s in seeds]), np.array([without[s] for s in seeds]))
+    d = comp.difference
+    return f"{d.value:+.1f} [{d.low:+.1f}, {d.high:+.1f}], higher on {comp.wins} of {len(seeds)}"
+
+
+def _rho(exp: Experiment, robots: Robots, finals: dict[str, dict[int, float]]) -> str:
+    """Spearman ρ between the score of the network the slow robot is frozen with and the
+    trial's final score, over the curriculum's seeds."""
+    table = stages.hand_over(exp, robots.slow, finals)
+    if not table.empty:
+        table = table[table["condition"] == _condition(exp, settings().paper_conditions[1]).name]
+    if len(table) < 3 or table["handed over"].nunique() < 2 or table["final"].nunique() < 2:
+        return f"needs 3 seeds that differ (n = {len(table)})"
+    handed, final = table["handed over"].astype(float), table["final"].astype(float)
+    rho, p = spearmanr(handed, final)
+    return f"{rho:.2f} (p = {p:.3f}, n = {len(table)})"
+
+
+def section(
+    exps: dict[str, Experiment], finals: dict[str, dict[str, dict[int, float]]]
+) -> list[str]:
+    """Markdown: one row per measure and world, with and without curriculum, paired.
+    `finals`: experiment → condition → seed → final score."""
+    worlds = {}
+    for name, exp in exps.items():
+        found = robots(exp)
+        without = _condition(exp, settings().paper_conditions[0])
+        with_c = _condition(exp, settings().paper_conditions[1])
+        if found is not None and without is not None and with_c is not None:
+            worlds[name] = (exp, found, without, with_c)
+    if not worlds:
+        return []
+    lines = [
+        "",
+        "### Verdict (c) in each world: what the stage tables say about why",
+        "",
+        "Mean over seeds [95 % bootstrap interval], and the paired difference with curriculum "
+        "minus without over the seeds both conditions ran. A robot's first learning steps are "
+        "those the curriculum's fixed stages give it ("
+        + "; ".join(
+            f"`{name}`: " + ", ".join(f"{a} {s:,}" for a, s in found.spans.items())
+            for name, (_, found, _, _) in worlds.items()
+        )
+        + "), counted in both conditions. A contact is charged as the world's rule says "
+        "(`robots.contact`: both robots, or the one that made it), so that row compares "
+        "the conditions within a world, not the worlds. `–`: not recorded by those trials "
+        "(the first world's test runs credited ends in a fixed order).",
+        "",
+        "| measure | world | without curriculum | with curriculum | with − without, paired |",
+        "|---|---|---|---|---|",
+    ]
+    for measure in MEASURES:
+        for name, (_, found, without, with_c) in worlds.items():
+            off, on = _per_seed(without, measure, found), _per_seed(with_c, measure, found)
+            lines.append(
+                f"| {measure.what} | `{name}` | {_cell(off)} | {_cell(on)} | "
+                f"{_difference(on, off)} |"
+            )
+    lines.append("")
+    for name, (exp, found, _, _) in worlds.items():
+        lines.append(
+            f"- `{name}`: Spearman ρ(score of the network {found.slow} is frozen with, final "
+            f"score) = {_rho(exp, found, finals[name])}"
+        )
+    return lines
