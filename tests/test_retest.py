@@ -39,6 +39,7 @@ def test_a_retest_as_run_reproduces_the_last_evaluation(tiny_runs: Path) -> None
         assert sorted(table["eval"].unique()) == list(range(last + 1))
         mine = table[table["eval"] == last].reset_index(drop=True)
         theirs = evals[evals["eval"] == last].reset_index(drop=True)[mine.columns]
+        theirs = theirs.astype({"ended_by": object, "partner": object})  # all-empty: float
         theirs = theirs.fillna({"ended_by": "", "partner": ""})  # a CSV's "" reads as NaN
         pd.testing.assert_frame_equal(mine, theirs, check_dtype=False)
 

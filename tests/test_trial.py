@@ -248,7 +248,7 @@ def test_each_curriculum_stage_in_the_loop_acts_stores_and_updates_as_the_paper_
                     "slow_stored": slow.replay.count,
                     "slow_updates": slow.updates,
                     "slow_epsilon": slow.epsilon,
-                    "slow_weights": float(sum(p.sum() for p in slow.q.parameters())),
+                    "slow_weights": float(sum(p.detach().sum() for p in slow.q.parameters())),
                     "slow_greedy": actions.get("slow", -1) == greedy,
                     "slow_draws": str(slow.rng.bit_generator.state["state"]),  # ε's coin
                     "fast_stored": t.learners["fast_1"].replay.count,
