@@ -16,7 +16,6 @@ from dataclasses import dataclass
 from typing import Final
 
 import numpy as np
-from scipy.stats import spearmanr
 
 from mrbench.report import figures, stages
 from mrbench.report.aggregate import Condition, Experiment, TrialData
@@ -140,11 +139,9 @@ def _rho(exp: Experiment, robots: Robots, finals: dict[str, dict[int, float]]) -
     table = stages.hand_over(exp, robots.slow, finals)
     if not table.empty:
         table = table[table["condition"] == _condition(exp, settings().paper_conditions[1]).name]
-    if len(table) < 3 or table["handed over"].nunique() < 2 or table["final"].nunique() < 2:
+    if (found := stages.hand_over_rho(table)) is None:
         return f"needs 3 seeds that differ (n = {len(table)})"
-    handed, final = table["handed over"].astype(float), table["final"].astype(float)
-    rho, p = spearmanr(handed, final)
-    return f"{rho:.2f} (p = {p:.3f}, n = {len(table)})"
+    return f"{found[0]:.2f} (p = {found[1]:.3f}, n = {len(table)})"
 
 
 def section(

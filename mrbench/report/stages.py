@@ -18,6 +18,7 @@ import itertools
 import numpy as np
 import pandas as pd
 from omegaconf import OmegaConf
+from scipy.stats import spearmanr
 
 from mrbench.report.aggregate import Condition, Experiment, TrialData
 from mrbench.report.settings import settings
@@ -221,6 +222,15 @@ def hand_over(exp: Experiment, slow: str, finals: dict[str, dict[int, float]]) -
                 }
             )
     return pd.DataFrame(rows)
+
+
+def hand_over_rho(rows: pd.DataFrame) -> tuple[float, float] | None:
+    """Spearman ρ and its p between the handed-over and the final scores of one condition's
+    rows of `hand_over`; None below 3 seeds or where either does not vary."""
+    if len(rows) < 3 or rows["handed over"].nunique() < 2 or rows["final"].nunique() < 2:
+        return None
+    rho, p = spearmanr(rows["handed over"].astype(float), rows["final"].astype(float))
+    return float(rho), float(p)
 
 
 def own_learning(exp: Experiment, spans: list[int]) -> pd.DataFrame:

@@ -11,7 +11,6 @@ from typing import Any, Final
 
 import numpy as np
 import pandas as pd
-from scipy.stats import spearmanr
 
 from mrbench.report import (
     collisions,
@@ -654,9 +653,8 @@ def _hand_over_section(exp: Experiment, slow: str) -> list[str]:
         *stages.markdown(table),
     ]
     for name, rows in table.groupby("condition", sort=False):
-        handed, final = rows["handed over"].astype(float), rows["final"].astype(float)
-        if len(rows) >= 3 and handed.nunique() > 1 and final.nunique() > 1:
-            rho, p = spearmanr(handed, final)
+        if (found := stages.hand_over_rho(rows)) is not None:
+            rho, p = found
             lines += [
                 "",
                 f"{name}: Spearman ρ(handed over, final) = {rho:.2f} (p = {p:.3f}, "
