@@ -668,7 +668,8 @@ def _staged(folder: Path, seed: int, paper: bool) -> None:
             100,
             2,
         ]  # its first 10,000 learning steps: 3, 1, 2 (frozen: 100)
-        columns = {"wall_fast_1": [nan, nan, 2, 50], "wall_fast_2": [nan, nan, 4, 50]}
+        jam = 3000 if seed else 50  # seed 1's last window: wall + robot on 4,500 of 5,000 steps
+        columns = {"wall_fast_1": [nan, nan, 2, 50], "wall_fast_2": [nan, nan, 4, jam]}
         train["progress_fast_1"] = [nan, nan, -1, 1]  # three-robot windows: 1 of 2 against s
     else:
         train["wall_slow"] = [6 + seed, 4 + seed, 50, 50]
@@ -741,5 +742,8 @@ def test_the_reasons_for_c_are_set_side_by_side_paired_by_seed(tmp_path: Path) -
     ended = "late three-robot test runs the slow robot ended, %"
     assert rows[(ended, "`curriculum`")] == ["–", "–", "–"]  # no `partner`: fixed order
     assert rows[(ended, "`paper_world`")][0] == "50.0 [50.0, 50.0] (n = 2)"
+    jammed = "training windows jammed (a robot colliding on ≥ 90 % of their steps)"
+    assert rows[(jammed, "`paper_world`")][0] == "0.0 [0.0, 0.0] (n = 2)"
+    assert rows[(jammed, "`paper_world`")][1].startswith("0.5 [")  # 0 and 1 window
     area = "(c)'s measure: mean test-run steps over the three-robot evaluations"
     assert rows[(area, "`paper_world`")][2].startswith("+0.0 [")  # same steps, same seeds

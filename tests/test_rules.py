@@ -156,6 +156,44 @@ def test_the_clockwise_restart_looks_down_the_corridor() -> None:
     assert math.degrees(yaw) == pytest.approx(150.0)
 
 
+# Three robots wedged on the bottom straight beside the island's left end, each touching the
+# next and fast_2 the island's wall, as recorded in training (paper_world, curriculum, seed 4,
+# steps 13,800-16,000 of stage 2, until the stage's reset): no robot can back up, and each
+# restart picked the heading it already had, so every step collided again.
+JAM = [(-0.647, -0.32, 137.0), (-0.443, -0.405, 144.0), (-0.244, -0.31, -164.0)]
+
+
+@pytest.mark.parametrize(
+    "world",
+    [
+        "first",
+        pytest.param(
+            "paper",
+            marks=pytest.mark.xfail(
+                strict=True,
+                reason="known defect: the clockwise restart may keep the robot's heading "
+                "(turn 0), a fixed point when its back-up is blocked",
+            ),
+        ),
+    ],
+)
+def test_a_restart_that_cannot_back_up_still_turns(world: str) -> None:
+    """§4.1: the restart "moves backward and rotates in clockwise or in counter-clockwise"."""
+    build, made = world_builder(compose([*NOISE_OFF, f"world={world}"]))
+    try:
+        jam = build([(x, y, math.radians(yaw)) for x, y, yaw in JAM], ["fast_1", "slow", "fast_2"])
+        before = jam.poses.copy()
+        for i in range(3):
+            jam.restart(i)
+        turned = np.degrees(np.abs(np.angle(np.exp(1j * (jam.poses[:, 2] - before[:, 2])))))
+        moved = np.linalg.norm(jam.poses[:, :2] - before[:, :2], axis=1)
+    finally:
+        for w in made:
+            w.close()
+    assert moved.max() < 0.005  # wedged: none of them can back up
+    assert turned.min() >= 30.0 - 1e-6
+
+
 def test_the_clockwise_restart_reads_the_pybullet_camera_too() -> None:
     off = _restarts("clockwise", "pybullet", 6)
     assert np.mean(off < 90) >= 0.99 and off.max() <= 90 + 1e-6

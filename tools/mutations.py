@@ -543,6 +543,13 @@ MUTATIONS = (
         ("tests/test_report.py::test_the_reasons_for_c_are_set_side_by_side_paired_by_seed",),
     ),
     Mutation(
+        "a jammed window needs more than 90 % of its steps",
+        "mrbench/report/collisions.py",
+        '    return float((worst >= JAMMED * train["steps"]).sum())',
+        '    return float((worst > JAMMED * train["steps"]).sum())',
+        ("tests/test_report.py::test_the_reasons_for_c_are_set_side_by_side_paired_by_seed",),
+    ),
+    Mutation(
         "no progress recorded counts as 0 % counterclockwise",
         "mrbench/report/collisions.py",
         "    if not len(rows) or progress.empty:",

@@ -19,6 +19,7 @@ from mrbench.report.aggregate import Condition, TrialData
 from mrbench.report.stats import Paired, paired
 
 PHASES: Final = ("first", "middle", "last")  # thirds of three-robot training
+JAMMED: Final = 0.9  # a window is jammed for a robot that collided on this share of its steps
 # §4.2, as the verdict reads it:
 PAPER_A: Final = (
     '"The number of collisions with walls decreased at the beginning of learning, and the '
@@ -117,3 +118,17 @@ def counterclockwise_share(trial: TrialData) -> float:
     if not len(rows) or progress.empty:
         return float("nan")
     return float((progress < 0).any(axis=1).mean())
+
+
+def jammed_windows(trial: TrialData) -> float:
+    """How many training windows had a robot collide (wall or robot) on at least `JAMMED`
+    of the window's steps: robots wedged so that every restart leaves them where they hit.
+    NaN for a trial without per-robot counts."""
+    train = trial.train
+    robots = [c.removeprefix("wall_") for c in train if c.startswith("wall_")]
+    if not robots:
+        return float("nan")
+    none = pd.Series(0.0, index=train.index)
+    hits = [train[f"wall_{a}"].fillna(0) + train.get(f"robot_{a}", none).fillna(0) for a in robots]
+    worst = pd.concat(hits, axis=1).max(axis=1)  # (windows,)
+    return float((worst >= JAMMED * train["steps"]).sum())
