@@ -14,6 +14,7 @@ import torch
 from mrbench.config import ConfigError, compose
 from mrbench.env.multi_robot import MultiRobotEnv
 from mrbench.learn.network import QNetwork
+from mrbench.sim import optics
 from mrbench.sim.arena import Arena
 from mrbench.sim.world import World
 from tests.conftest import NOISE_OFF, world_builder
@@ -156,6 +157,16 @@ def test_the_clockwise_restart_looks_down_the_corridor() -> None:
     assert math.degrees(yaw) == pytest.approx(150.0)
 
 
+def test_the_restart_looks_ahead_over_the_bodys_width() -> None:
+    """By hand: the bottom row looks 59.26° down (15° pitch + half of the 88.5° vertical
+    FOV), meeting the floor 0.30 / tan(59.26°) = 0.1785 m ahead; the body's 0.11 m
+    half-width there spans ± 24 · (0.11 / 0.1785) / tan 60° = ± 8.54 columns about 24, of
+    which columns 16-31 lie wholly inside. Fails on a band taken at the image's top row,
+    or with the pixels it only partly covers."""
+    cfg = compose([])
+    assert optics.ahead_columns(cfg.camera, cfg.robots.diameter / 2) == slice(16, 32)
+
+
 # Three robots wedged on the bottom straight beside the island's left end, each touching the
 # next and fast_2 the island's wall, as recorded in training (paper_world, curriculum, seed 4,
 # steps 13,800-16,000 of stage 2, until the stage's reset): no robot can back up, and each
@@ -163,20 +174,7 @@ def test_the_clockwise_restart_looks_down_the_corridor() -> None:
 JAM = [(-0.647, -0.32, 137.0), (-0.443, -0.405, 144.0), (-0.244, -0.31, -164.0)]
 
 
-@pytest.mark.parametrize(
-    "world",
-    [
-        "first",
-        pytest.param(
-            "paper",
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason="known defect: the clockwise restart may keep the robot's heading "
-                "(turn 0), a fixed point when its back-up is blocked",
-            ),
-        ),
-    ],
-)
+@pytest.mark.parametrize("world", ["first", "paper"])
 def test_a_restart_that_cannot_back_up_still_turns(world: str) -> None:
     """§4.1: the restart "moves backward and rotates in clockwise or in counter-clockwise"."""
     build, made = world_builder(compose([*NOISE_OFF, f"world={world}"]))
@@ -192,6 +190,26 @@ def test_a_restart_that_cannot_back_up_still_turns(world: str) -> None:
             w.close()
     assert moved.max() < 0.005  # wedged: none of them can back up
     assert turned.min() >= 30.0 - 1e-6
+
+
+@pytest.mark.parametrize("action", range(5))
+def test_the_recorded_jam_frees_itself_in_training(action: int) -> None:
+    """The jam's robots, each driving the same action, restarting after each collision as
+    training does: within 10 steps comes one without a collision. Fails on the restart that
+    keeps the heading (wedged for good) and on one that only never turns 0°: fast_1 then
+    turns between 107° and 137°, slow between 144° and 174°, each into what it touches."""
+    cfg = compose([*NOISE_OFF, "world=paper"])
+    env = MultiRobotEnv(cfg, mode="train", agents=["fast_1", "slow", "fast_2"])
+    try:
+        env.reset(seed=0)
+        env.world.place(np.array([(x, y, math.radians(yaw)) for x, y, yaw in JAM]))
+        free = []
+        for _ in range(10):
+            _, _, _, _, infos = env.step(dict.fromkeys(env.agents, action))
+            free.append(all(info["collision"] is None for info in infos.values()))
+    finally:
+        env.close()
+    assert not free[0] and any(free)
 
 
 def test_the_clockwise_restart_reads_the_pybullet_camera_too() -> None:

@@ -16,7 +16,7 @@ from typing import Any, Final
 
 import numpy as np
 
-from mrbench.sim import kinematics
+from mrbench.sim import kinematics, optics
 from mrbench.sim.arena import Arena
 from mrbench.sim.bullet import p
 from mrbench.sim.camera import PybulletCamera
@@ -27,6 +27,11 @@ WALL: Final = "wall"
 ROBOT: Final = "robot"
 RAY_EPS: Final[float] = 1e-5  # rays start this far outside the robot's surface
 BACKUP_STEP: Final[float] = 1e-3  # m: resolution of the restart's backing up
+# The clockwise restart's turn is blocked where more than this share of the image's bottom row
+# across the body's width is not road: a wall the body grazes, driving along it, covers 2 of
+# the 16 columns; counting any one column as blocked turned 8 of the 2,448 restarts of
+# tests/test_rules.py's every-heading check counterclockwise.
+AHEAD_BLOCKED: Final[float] = 0.25
 
 
 class World:
@@ -72,6 +77,7 @@ class World:
             self.camera = RaycastCamera(camera, arena, self.radius, self.height)
         else:
             self.camera = PybulletCamera(self.client, camera, self.radius, lut, raw_lut)
+        self.ahead = optics.ahead_columns(camera, self.radius)  # bottom row: the road next
 
     # --- construction --------------------------------------------------------------------
 
@@ -228,12 +234,17 @@ class World:
         self._sync(i)
 
     def _clockwise_turn(self, i: int) -> float:
-        """The rotation, a multiple of `rotate_deg` (the smallest on a tie), whose image
-        would show the island's walls more on its right half than on its left and the
+        """The rotation, a nonzero multiple of `rotate_deg` (the smallest on a tie), whose
+        image would show the island's walls more on its right half than on its left and the
         most road: heading clockwise, the island lies to the right (§4.1). Where no
-        rotation shows the island on the right, the one that shows it most so."""
-        steps = max(1, round(2 * math.pi / self.rotate))
-        turns = np.array([k * self.rotate for k in range(steps)])
+        rotation shows the island on the right, the one that shows it most so. Never 0:
+        §4.1's restart "rotates in clockwise or in counter-clockwise", and keeping the
+        heading where the back-up is blocked repeats the same collision every step. A turn
+        whose image's bottom row shows a wall or robot where the body drives next
+        (`self.ahead`, `AHEAD_BLOCKED`) comes last: without that, robots wedged together
+        beside the island's end turned back and forth, each into what it touched."""
+        steps = max(2, round(2 * math.pi / self.rotate))
+        turns = np.array([k * self.rotate for k in range(1, steps)])
         turns = np.where(turns > math.pi + 1e-9, turns - 2 * math.pi, turns)  # (T,) rad
         turns = turns[np.argsort(np.abs(turns) + 1e-6 * np.sign(turns), kind="stable")]  # cw first
         candidates = np.repeat(self.poses[None], len(turns), axis=0)  # (T, N, 3)
@@ -244,6 +255,9 @@ class World:
         left, right = island[:, :, :half].sum((1, 2)), island[:, :, -half:].sum((1, 2))  # (T,)
         road = (raw[:, : raw.shape[1] // 2] == self.road_value).sum((1, 2))  # (T,) far road
         score = np.where((left == 0) & (right > 0), road, -1e9 + right - left)
+        ahead = raw[:, -1, self.ahead] != self.road_value  # (T, columns) bool
+        blocked = ahead.mean(axis=1) > AHEAD_BLOCKED  # (T,)
+        score = np.where(blocked, score - 1e12, score)
         return float(turns[int(np.argmax(score))])
 
     # --- sensing -------------------------------------------------------------------------

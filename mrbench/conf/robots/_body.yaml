@@ -23,9 +23,9 @@ sensors:
 restart:
   backup: 0.10        # m
   rotate_deg: 30.0
-  # clockwise: the rotate_deg step whose image shows the island's walls on the right and
-  # the most road (§4.1 "All robots move in clockwise"; reads camera.pixels.island,
-  # mrbench/sim/rules.py); road: rotate_deg toward the image half with more road (the first
+  # clockwise: the nonzero rotate_deg step whose image shows the island's walls on the
+  # right, the road right ahead of the body clear, and the most road (§4.1 "All robots move
+  # in clockwise"; reads camera.pixels.island, mrbench/sim/rules.py); road: rotate_deg toward the image half with more road (the first
   # world's). The world group (conf/world/) sets it, and why.
   turn: clockwise
 # Who a robot–robot contact is charged to (reward D and the restart). maker: the robot that

@@ -14,12 +14,15 @@
 # Not changed: pooling (agent.network.cover_all=false). The paper does not say how its
 # pooling treats the image's last rows; Chainer's cover_all=true did not help in the screen
 # (seeds 0-1: counterclockwise windows 62.5 % → 79.2 %, final score -63.4 [-125.2, -1.6]).
-# Known defect, measured on its trials: the clockwise restart may keep the robot's heading
-# (turn 0), while §4.1's restart "rotates in clockwise or in counter-clockwise". Where a
-# robot's back-up is blocked, that is a fixed point: in paper_world, curriculum, seed 4, three
-# robots stayed wedged beside the island's end from step 13,800 to the stage's reset at
-# 16,000 (every step a collision); 4 jammed windows in 10 trials, none in the first world's
-# 20 (reports/dev/world_readings.md; tests/test_rules.py, the strict xfail).
+# Fixed, after a defect measured on its trials at db650e5: the clockwise restart could keep
+# the robot's heading (turn 0), while §4.1's restart "rotates in clockwise or in
+# counter-clockwise". Where a robot's back-up was blocked, that was a fixed point: in
+# paper_world, curriculum, seed 4, three robots stayed wedged beside the island's end from
+# step 13,800 to the stage's reset at 16,000 (every step a collision; 4 jammed windows in 14
+# trials, none in the first world's 20). The restart now always turns, and a turn whose
+# image shows a wall or robot right ahead of the body comes last: at the recorded poses the
+# robots drive free within 2-7 steps under every fixed action, where before (and with only
+# the 0° turn removed) they never did (reports/dev/world_readings.md; tests/test_rules.py).
 robots:
   restart:
     turn: clockwise
