@@ -174,20 +174,19 @@ def test_the_restart_looks_ahead_over_the_bodys_width() -> None:
 JAM = [(-0.647, -0.32, 137.0), (-0.443, -0.405, 144.0), (-0.244, -0.31, -164.0)]
 
 
-@pytest.mark.parametrize("world", ["first", "paper"])
-def test_a_restart_that_cannot_back_up_still_turns(world: str) -> None:
-    """§4.1: the restart "moves backward and rotates in clockwise or in counter-clockwise"."""
-    build, made = world_builder(compose([*NOISE_OFF, f"world={world}"]))
-    try:
-        jam = build([(x, y, math.radians(yaw)) for x, y, yaw in JAM], ["fast_1", "slow", "fast_2"])
-        before = jam.poses.copy()
-        for i in range(3):
-            jam.restart(i)
-        turned = np.degrees(np.abs(np.angle(np.exp(1j * (jam.poses[:, 2] - before[:, 2])))))
-        moved = np.linalg.norm(jam.poses[:, :2] - before[:, :2], axis=1)
-    finally:
-        for w in made:
-            w.close()
+@pytest.mark.parametrize("builder", ["first_at", "world_at"])
+def test_a_restart_that_cannot_back_up_still_turns(builder: str, request) -> None:
+    """§4.1: the restart "moves backward and rotates in clockwise or in counter-clockwise",
+    in the first world and the paper's (the default). Fails on a restart that may keep the
+    heading: at these poses the paper's chose 0° for all three."""
+    jam = request.getfixturevalue(builder)(
+        [(x, y, math.radians(yaw)) for x, y, yaw in JAM], ["fast_1", "slow", "fast_2"]
+    )
+    before = jam.poses.copy()
+    for i in range(3):
+        jam.restart(i)
+    turned = np.degrees(np.abs(np.angle(np.exp(1j * (jam.poses[:, 2] - before[:, 2])))))
+    moved = np.linalg.norm(jam.poses[:, :2] - before[:, :2], axis=1)
     assert moved.max() < 0.005  # wedged: none of them can back up
     assert turned.min() >= 30.0 - 1e-6
 

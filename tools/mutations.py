@@ -301,6 +301,34 @@ MUTATIONS = (
         ("tests/test_world.py",),
     ),
     Mutation(
+        "the clockwise restart may keep the heading",
+        "mrbench/sim/world.py",
+        "        turns = np.array([k * self.rotate for k in range(1, steps)])",
+        "        turns = np.array([k * self.rotate for k in range(steps)])",
+        ("tests/test_rules.py",),
+    ),
+    Mutation(
+        "the clockwise restart ignores what lies ahead of the body",
+        "mrbench/sim/world.py",
+        "        score = np.where(blocked, score - 1e12, score)",
+        "        score = np.where(blocked, score, score)",
+        ("tests/test_rules.py",),
+    ),
+    Mutation(
+        "the clockwise restart's look ahead spans the whole row",
+        "mrbench/sim/optics.py",
+        "    return slice(max(0, math.ceil(width / 2 - half)), min(width, math.floor(width / 2 + half)))",  # noqa: E501
+        "    return slice(0, width)",
+        ("tests/test_rules.py",),
+    ),
+    Mutation(
+        "the clockwise restart's look ahead is blocked by one pixel",
+        "mrbench/sim/world.py",
+        "AHEAD_BLOCKED: Final[float] = 0.25",
+        "AHEAD_BLOCKED: Final[float] = 0.0",
+        ("tests/test_rules.py",),
+    ),
+    Mutation(
         "the restart backs up forwards",
         "mrbench/sim/world.py",
         "        xy = np.stack([x - distances * math.cos(yaw), y - distances * math.sin(yaw)], axis=1)",  # noqa: E501

@@ -137,12 +137,14 @@ def _difference(with_c: dict[int, float], without: dict[int, float]) -> str:
     return f"{d.value:+.1f} [{d.low:+.1f}, {d.high:+.1f}], higher on {comp.wins} of {len(seeds)}"
 
 
-def _rho(exp: Experiment, robots: Robots, finals: dict[str, dict[int, float]]) -> str:
+def _rho(
+    exp: Experiment, robots: Robots, curriculum: str, finals: dict[str, dict[int, float]]
+) -> str:
     """Spearman ρ between the score of the network the slow robot is frozen with and the
-    trial's final score, over the curriculum's seeds."""
+    trial's final score, over the seeds of condition `curriculum`."""
     table = stages.hand_over(exp, robots.slow, finals)
     if not table.empty:
-        table = table[table["condition"] == _condition(exp, settings().paper_conditions[1]).name]
+        table = table[table["condition"] == curriculum]
     if (found := stages.hand_over_rho(table)) is None:
         return f"needs 3 seeds that differ (n = {len(table)})"
     return f"{found[0]:.2f} (p = {found[1]:.3f}, n = {len(table)})"
@@ -189,9 +191,9 @@ def section(
                 f"{_difference(on, off)} |"
             )
     lines.append("")
-    for name, (exp, found, _, _) in worlds.items():
+    for name, (exp, found, _, with_c) in worlds.items():
         lines.append(
             f"- `{name}`: Spearman ρ(score of the network {found.slow} is frozen with, final "
-            f"score) = {_rho(exp, found, finals[name])}"
+            f"score) = {_rho(exp, found, with_c.name, finals[name])}"
         )
     return lines
