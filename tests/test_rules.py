@@ -161,8 +161,8 @@ def test_the_restart_looks_ahead_over_the_bodys_width() -> None:
     """By hand: the bottom row looks 59.26° down (15° pitch + half of the 88.5° vertical
     FOV), meeting the floor 0.30 / tan(59.26°) = 0.1785 m ahead; the body's 0.11 m
     half-width there spans ± 24 · (0.11 / 0.1785) / tan 60° = ± 8.54 columns about 24, of
-    which columns 16-31 lie wholly inside. Fails on a band taken at the image's top row,
-    or with the pixels it only partly covers."""
+    which columns 16-31 lie wholly inside. Fails on a band sized where the centre row meets
+    the floor (15° down: columns 23-24), or one with the pixels it only partly covers."""
     cfg = compose([])
     assert optics.ahead_columns(cfg.camera, cfg.robots.diameter / 2) == slice(16, 32)
 
@@ -175,7 +175,9 @@ JAM = [(-0.647, -0.32, 137.0), (-0.443, -0.405, 144.0), (-0.244, -0.31, -164.0)]
 
 
 @pytest.mark.parametrize("builder", ["first_at", "world_at"])
-def test_a_restart_that_cannot_back_up_still_turns(builder: str, request) -> None:
+def test_a_restart_that_cannot_back_up_still_turns(
+    builder: str, request: pytest.FixtureRequest
+) -> None:
     """§4.1: the restart "moves backward and rotates in clockwise or in counter-clockwise",
     in the first world and the paper's (the default). Fails on a restart that may keep the
     heading: at these poses the paper's chose 0° for all three."""
