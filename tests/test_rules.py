@@ -16,7 +16,7 @@ from mrbench.env.multi_robot import MultiRobotEnv
 from mrbench.learn.network import QNetwork
 from mrbench.sim import optics
 from mrbench.sim.arena import Arena
-from mrbench.sim.world import World
+from mrbench.sim.world import AHEAD_BLOCKED, World
 from tests.conftest import NOISE_OFF, world_builder
 
 TOP = 0.6  # the top straight's centre line (y); clockwise there is +x
@@ -196,21 +196,36 @@ def test_a_restart_that_cannot_back_up_still_turns(
 @pytest.mark.parametrize("action", range(5))
 def test_the_recorded_jam_frees_itself_in_training(action: int) -> None:
     """The jam's robots, each driving the same action, restarting after each collision as
-    training does: within 10 steps comes one without a collision. Fails on the restart that
-    keeps the heading (wedged for good) and on one that only never turns 0°: fast_1 then
-    turns between 107° and 137°, slow between 144° and 174°, each into what it touches."""
+    training does: within 20 steps comes one without a collision (measured: 7-17). Fails on
+    the restart that keeps the heading (wedged for good) and on one that only never turns 0°:
+    fast_1 then turns between 107° and 137°, into the island's corner each time."""
     cfg = compose([*NOISE_OFF, "world=paper"])
     env = MultiRobotEnv(cfg, mode="train", agents=["fast_1", "slow", "fast_2"])
     try:
         env.reset(seed=0)
         env.world.place(np.array([(x, y, math.radians(yaw)) for x, y, yaw in JAM]))
         free = []
-        for _ in range(10):
+        for _ in range(20):
             _, _, _, _, infos = env.step(dict.fromkeys(env.agents, action))
             free.append(all(info["collision"] is None for info in infos.values()))
     finally:
         env.close()
     assert not free[0] and any(free)
+
+
+def test_a_robot_ahead_is_no_wall_to_the_restart(world_at) -> None:
+    """fast_1 0.23 m behind slow on the top straight's centre line, heading clockwise: it
+    backs up to x = -0.4, where slow fills most of the bottom row it would drive over, and turns
+    -30°, the smallest turn with the island on the right. Fails on a look ahead that counts
+    robots as walls (it turns -60°, toward the island)."""
+    world = world_at([(-0.3, TOP, 0.0), (-0.07, TOP, 0.0)], ["fast_1", "slow"])
+    world.restart(0)
+    assert world.poses[0, :2] == pytest.approx((-0.4, TOP))
+    facing = world.poses.copy()
+    facing[0, 2] = 0.0
+    row = world.camera.raw_views(facing[None], 0)[0, -1, world.ahead]  # (16,) uint8
+    assert np.mean(row == world.robot_value) > AHEAD_BLOCKED  # 11 of 16: blocked, were it a wall
+    assert math.degrees(world.poses[0, 2]) == pytest.approx(-30.0)
 
 
 def test_the_clockwise_restart_reads_the_pybullet_camera_too() -> None:

@@ -315,6 +315,13 @@ MUTATIONS = (
         ("tests/test_rules.py",),
     ),
     Mutation(
+        "the clockwise restart counts a robot ahead as a wall",
+        "mrbench/sim/world.py",
+        "        wall = (row != self.road_value) & (row != self.robot_value)  # (T, columns) bool",
+        "        wall = row != self.road_value  # (T, columns) bool",
+        ("tests/test_rules.py",),
+    ),
+    Mutation(
         "the clockwise restart's look ahead spans the whole row",
         "mrbench/sim/optics.py",
         "    return slice(max(0, math.ceil(width / 2 - half)), min(width, math.floor(width / 2 + half)))",  # noqa: E501

@@ -46,11 +46,17 @@ def turn_at_db650e5(self: sim.World, i: int) -> float:
 def main() -> None:
     rule, steps, seeds, condition = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4]
     archive = Path(sys.argv[5] if len(sys.argv) > 5 else "results/paper_world")
-    log: list[tuple[float, float]] = []
+    log: list[tuple[float, float, float, float]] = []  # turns, and each heading's way round
 
     def both(self: sim.World, i: int) -> float:
         old, new = turn_at_db650e5(self, i), CURRENT(self, i)
-        log.append((old, new))
+        x, y, yaw = self.poses[i]
+        ahead = np.array(
+            [[x + 0.01 * math.cos(yaw + t), y + 0.01 * math.sin(yaw + t)] for t in (old, new)]
+        )
+        s0, s1 = self.arena.arc_length(np.array([x, y])), self.arena.arc_length(ahead)
+        ways = [float(w) for w in self.arena.arc_step(s0, s1)]  # > 0: clockwise
+        log.append((old, new, *ways))
         return old if rule == "old" else new
 
     sim.World._clockwise_turn = both  # type: ignore[method-assign]
@@ -71,12 +77,15 @@ def main() -> None:
                 acts = {a: int(learners[a].greedy(obs[a][None])[0]) for a in env.agents}
             obs, _, _, _, _ = env.step(acts)
         env.close()
-        turns = np.degrees(np.array(log[start:]).reshape(-1, 2))
+        found = np.array(log[start:]).reshape(-1, 4)
+        turns = np.degrees(found[:, :2])
         zero = int(np.sum(np.abs(turns[:, 0]) < 1e-6))
         differ = int(np.sum(np.abs(turns[:, 0] - turns[:, 1]) > 1e-6))
+        back = (found[:, 2:] < 0).sum(axis=0)  # headed counterclockwise: old rule, new rule
         print(
             f"{rule} {condition} seed {seed}: {len(turns)} restarts in {steps} steps, "
-            f"0° by the db650e5 rule {zero}, the rules differ {differ}",
+            f"0° by the db650e5 rule {zero}, the rules differ {differ}, heading "
+            f"counterclockwise after it: db650e5 rule {back[0]}, current {back[1]}",
             flush=True,
         )
 

@@ -11,8 +11,8 @@ from typing import Final
 CONTACTS: Final = ("both", "maker")
 # robots.restart.turn: which way the restart rotates. road: toward the image half that shows
 # more road (the first world's rule); clockwise: toward the heading, among nonzero
-# `rotate_deg` steps, whose image shows the island's walls on its right, the road right ahead
-# of the body clear, and the most road (§4.1: "All robots move in clockwise", read from the
+# `rotate_deg` steps, whose image shows the island's walls on its right, no wall right ahead
+# of the body, and the most road (§4.1: "All robots move in clockwise", read from the
 # robot's own camera only).
 RESTART_TURNS: Final = ("road", "clockwise")
 ISLAND_PIXEL: Final[int] = 63  # camera.pixels.island when a config has none

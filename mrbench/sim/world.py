@@ -28,7 +28,7 @@ ROBOT: Final = "robot"
 RAY_EPS: Final[float] = 1e-5  # rays start this far outside the robot's surface
 BACKUP_STEP: Final[float] = 1e-3  # m: resolution of the restart's backing up
 # The clockwise restart's turn is blocked where more than this share of the image's bottom row
-# across the body's width is not road: a wall the body grazes, driving along it, covers 2 of
+# across the body's width shows a wall: a wall the body grazes, driving along it, covers 2 of
 # the 16 columns; counting any one column as blocked turned 8 of the 2,448 restarts of
 # tests/test_rules.py's every-heading check counterclockwise.
 AHEAD_BLOCKED: Final[float] = 0.25
@@ -67,6 +67,7 @@ class World:
         values = camera.pixels
         self.road_value = int(values.road)
         self.island_value = int(values.island)
+        self.robot_value = int(values.robot)
         lut = np.full(p.getNumBodies(physicsClientId=self.client) + 1, values.other, np.uint8)
         lut[np.asarray(road_ids) + 1] = values.road
         lut[np.asarray(self.robot_ids) + 1] = values.robot
@@ -77,7 +78,7 @@ class World:
             self.camera = RaycastCamera(camera, arena, self.radius, self.height)
         else:
             self.camera = PybulletCamera(self.client, camera, self.radius, lut, raw_lut)
-        self.ahead = optics.ahead_columns(camera, self.radius)  # bottom row: the road next
+        self.ahead = optics.ahead_columns(camera, self.radius)  # bottom row: the floor next
 
     # --- construction --------------------------------------------------------------------
 
@@ -240,9 +241,10 @@ class World:
         rotation shows the island on the right, the one that shows it most so. Never 0:
         §4.1's restart "rotates in clockwise or in counter-clockwise", and keeping the
         heading where the back-up is blocked repeats the same collision every step. A turn
-        whose image's bottom row shows a wall or robot where the body drives next
-        (`self.ahead`, `AHEAD_BLOCKED`) comes last: without that, robots wedged together
-        beside the island's end turned back and forth, each into what it touched."""
+        whose image's bottom row shows a wall where the body drives next (`self.ahead`,
+        `AHEAD_BLOCKED`) comes last: without that, a robot wedged at the island's corner
+        turned back and forth into it. A robot there is no wall (it drives on): counting
+        robots too turned trained robots counterclockwise three times as often."""
         steps = max(2, round(2 * math.pi / self.rotate))
         turns = np.array([k * self.rotate for k in range(1, steps)])
         turns = np.where(turns > math.pi + 1e-9, turns - 2 * math.pi, turns)  # (T,) rad
@@ -255,8 +257,9 @@ class World:
         left, right = island[:, :, :half].sum((1, 2)), island[:, :, -half:].sum((1, 2))  # (T,)
         road = (raw[:, : raw.shape[1] // 2] == self.road_value).sum((1, 2))  # (T,) far road
         score = np.where((left == 0) & (right > 0), road, -1e9 + right - left)
-        ahead = raw[:, -1, self.ahead] != self.road_value  # (T, columns) bool
-        blocked = ahead.mean(axis=1) > AHEAD_BLOCKED  # (T,)
+        row = raw[:, -1, self.ahead]  # (T, columns) uint8
+        wall = (row != self.road_value) & (row != self.robot_value)  # (T, columns) bool
+        blocked = wall.mean(axis=1) > AHEAD_BLOCKED  # (T,)
         score = np.where(blocked, score - 1e12, score)
         return float(turns[int(np.argmax(score))])
 

@@ -24,9 +24,10 @@ restart:
   backup: 0.10        # m
   rotate_deg: 30.0
   # clockwise: the nonzero rotate_deg step whose image shows the island's walls on the
-  # right, the road right ahead of the body clear, and the most road (§4.1 "All robots move
-  # in clockwise"; reads camera.pixels.island, mrbench/sim/rules.py); road: rotate_deg toward the image half with more road (the first
-  # world's). The world group (conf/world/) sets it, and why.
+  # right, no wall right ahead of the body, and the most road (§4.1 "All robots move in
+  # clockwise"; reads camera.pixels.island, mrbench/sim/rules.py); road: rotate_deg toward
+  # the image half with more road (the first world's). The world group (conf/world/) sets
+  # it, and why.
   turn: clockwise
 # Who a robot–robot contact is charged to (reward D and the restart). maker: the robot that
 # moved into the other, both only when both did (§4.1 "the robot with collision executes the

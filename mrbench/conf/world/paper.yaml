@@ -20,8 +20,8 @@
 # paper_world, curriculum, seed 4, three robots stayed wedged beside the island's end from
 # step 13,800 to the stage's reset at 16,000 (every step a collision; 4 jammed windows in 14
 # trials, none in the first world's 20). The restart now always turns, and a turn whose
-# image shows a wall or robot right ahead of the body comes last: at the recorded poses the
-# robots drive free within 2-7 steps under every fixed action, where before (and with only
+# image shows a wall right ahead of the body comes last: at the recorded poses the
+# robots drive free within 7-17 steps under every fixed action, where before (and with only
 # the 0° turn removed) they never did (reports/dev/world_readings.md; tests/test_rules.py).
 robots:
   restart:
