@@ -190,7 +190,7 @@ def test_a_restart_that_cannot_back_up_still_turns(
     turned = np.degrees(np.abs(np.angle(np.exp(1j * (jam.poses[:, 2] - before[:, 2])))))
     moved = np.linalg.norm(jam.poses[:, :2] - before[:, :2], axis=1)
     assert moved.max() < 0.005  # wedged: none of them can back up
-    assert turned.min() >= 30.0 - 1e-6
+    assert turned.min() >= math.degrees(jam.rotate) - 1e-6  # rotate_deg
 
 
 @pytest.mark.parametrize("action", range(5))

@@ -19,7 +19,7 @@ import numpy as np
 
 from mrbench.report import figures, stages
 from mrbench.report.aggregate import Condition, Experiment, TrialData
-from mrbench.report.collisions import counterclockwise_share, jammed_windows
+from mrbench.report.collisions import JAMMED, counterclockwise_share, jammed_windows
 from mrbench.report.settings import settings
 from mrbench.report.stats import paired
 
@@ -90,7 +90,7 @@ MEASURES: Final = (
     ),
     Measure("late three-robot test runs the slow robot ended, %", _late_ended_by_slow),
     Measure(
-        "training windows jammed (a robot colliding on ≥ 90 % of their steps)",
+        f"training windows jammed (a robot colliding on ≥ {100 * JAMMED:.0f} % of their steps)",
         lambda cond, trial, robots: jammed_windows(trial),
     ),
 )
