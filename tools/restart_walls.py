@@ -2,9 +2,9 @@
 three robots drive the paper's world in training mode (noise on, each collided robot
 restarts) under a fixed policy, with the world following each restart rule in turn: the
 clockwise one at db650e5 (0° allowed, nothing read ahead; `restart_choices.turn_at_db650e5`),
-the current one, and the first world's (`robots.restart.turn=road`).
-Counts wall collisions per 500 steps, and how many of them came within REPEAT steps of the
-same robot's previous restart (it drove into a wall again right after restarting).
+the current one, and the first world's (`robots.restart.turn=road`). Counts wall collisions
+per training window (`train.window` steps), and how many of them came within REPEAT steps of
+the same robot's previous restart (it drove into a wall again right after restarting).
 
     python tools/restart_walls.py POLICY STEPS SEEDS
     python tools/restart_walls.py random 2000 0,1,2,3     # uniform actions, as ε = 1
@@ -26,7 +26,6 @@ from mrbench.learn.dqn import DQNAgent
 from mrbench.sim import world as sim
 
 REPEAT = 5  # steps after a restart within which a wall collision counts as a repeat
-WINDOW = 500  # steps per training window (train.window)
 RULES = {"old": "db650e5", "new": "fixed", "road": "first world's"}
 
 
@@ -57,7 +56,7 @@ def drive(rule: str, policy: str, steps: int, seed: int) -> tuple[float, float]:
             if infos[a]["collision"] is not None:
                 since[a] = 0
     env.close()
-    return walls * WINDOW / steps, repeats / max(walls, 1)
+    return walls * env.cfg.train.window / steps, repeats / max(walls, 1)
 
 
 def main() -> None:
