@@ -1,0 +1,38 @@
+"""The README's results at a glance quote the committed reports: a number left there from an
+older report, or mistyped, matches no committed summary.md and fails."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+NUMBER = r"[+\-−]?\d+(?:\.\d+)?"
+INTERVAL = re.compile(rf"({NUMBER}) \[({NUMBER}), ({NUMBER})\]")  # 201.0 [165.7, 245.0]
+BAND = re.compile(r"(\d+\.\d+)[^()\d]*\(lower band (\d+\.\d+)\)")  # 0.88 … (lower band 0.53)
+CHANCE = re.compile(r"P\(curriculum (?:learns faster|> no curriculum)\) = (\d\.\d+)")
+
+
+def quoted(text: str) -> set[tuple[str, ...]]:
+    """Every interval, lower band and P(curriculum …) in text, signs written one way."""
+
+    def value(s: str) -> str:
+        return str(float(s.replace("−", "-")))
+
+    out = {("interval", *map(value, m)) for m in INTERVAL.findall(text)}
+    out |= {("band", *map(value, m)) for m in BAND.findall(text)}
+    return out | {("chance", value(m)) for m in CHANCE.findall(text)}
+
+
+def glance() -> str:
+    """The README's section "Results at a glance", up to the next heading."""
+    readme = (ROOT / "README.md").read_text()
+    return readme.split("## Results at a glance", 1)[1].split("\n## ", 1)[0]
+
+
+def test_the_readmes_results_are_quoted_from_a_committed_report() -> None:
+    section = glance()
+    found = quoted(section)
+    assert len(found) >= 7  # first world: (a) 2 intervals, (b) 2 bands, (c) 2 and a P
+    reports = set().union(*(quoted(p.read_text()) for p in ROOT.glob("reports/*/summary.md")))
+    assert not sorted(found - reports)
