@@ -1,0 +1,4 @@
+- seed=9
+- curriculum=none
+- +experiment=paper_world
+- run.dir=/work/runs-fixed
