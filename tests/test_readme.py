@@ -13,12 +13,13 @@ BAND = re.compile(r"(\d+\.\d+)[^()\d]*\(lower band (\d+\.\d+)\)")  # 0.88 … (l
 CHANCE = re.compile(r"P\(curriculum (?:learns faster|> no curriculum)\) = (\d\.\d+)")
 
 
+def value(s: str) -> str:
+    """A number as printed, signs written one way: `−2.4`, `-2.4` → `-2.4`; `+9.6` → `9.6`."""
+    return str(float(s.replace("−", "-")))
+
+
 def quoted(text: str) -> set[tuple[str, ...]]:
-    """Every interval, lower band and P(curriculum …) in text, signs written one way."""
-
-    def value(s: str) -> str:
-        return str(float(s.replace("−", "-")))
-
+    """Every interval, lower band and P(curriculum …) in text."""
     out = {("interval", *map(value, m)) for m in INTERVAL.findall(text)}
     out |= {("band", *map(value, m)) for m in BAND.findall(text)}
     return out | {("chance", value(m)) for m in CHANCE.findall(text)}
@@ -27,6 +28,7 @@ def quoted(text: str) -> set[tuple[str, ...]]:
 def glance() -> str:
     """The README's section "Results at a glance", up to the next heading."""
     readme = (ROOT / "README.md").read_text()
+    assert "## Results at a glance" in readme, "the README lost its section Results at a glance"
     return readme.split("## Results at a glance", 1)[1].split("\n## ", 1)[0]
 
 
