@@ -1,0 +1,4 @@
+- seed=9
+- curriculum=slow_first
+- +experiment=paper_world
+- run.dir=/work/runs-fixed
