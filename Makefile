@@ -43,8 +43,8 @@ arena: setup  ## draw the default world to reports/arena.png
 smoke: setup  ## the smoke experiment: the whole pipeline at toy size (about a minute)
 	$(BIN)/mrbench run +experiment=smoke
 
-EXPERIMENT ?= curriculum
-reproduce: setup  ## the paper: 10 seeds x {none, curriculum} into runs/ (EXPERIMENT=paper_world: its world)
+EXPERIMENT ?= paper_world
+reproduce: setup  ## the paper: 10 seeds x {none, curriculum} in its world into runs/ (EXPERIMENT=curriculum: the first world)
 	$(BIN)/mrbench run +experiment=$(EXPERIMENT)
 	$(BIN)/mrbench report runs/$(EXPERIMENT) --out reports/runs
 

@@ -42,7 +42,7 @@ def main() -> None:
     add_help_option=False,
 )
 def run(ctx: typer.Context) -> None:
-    """Run trials with Hydra: `+experiment=curriculum` is the paper; any Hydra flag works."""
+    """Run trials with Hydra: `+experiment=paper_world` is the paper; any Hydra flag works."""
     from mrbench.precheck import check_args, hydra_order
     from mrbench.store.runs import ConfigMismatch
 

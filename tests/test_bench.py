@@ -85,10 +85,10 @@ def test_a_bad_override_or_an_absent_gpu_is_a_clear_error() -> None:
 def test_a_trials_updates_are_counted_by_hand() -> None:
     from mrbench.bench.project import floor_seconds, trial_updates
 
-    none = compose(["+experiment=curriculum", "curriculum=none"])
+    none = compose(["+experiment=paper_world", "curriculum=none"])
     # three robots learn for 30,000 steps, each after its 500 warm-up steps
     assert trial_updates(none) == 3 * (30_000 - 500) == 88_500
-    slow_first = compose(["+experiment=curriculum", "curriculum=slow_first"])
+    slow_first = compose(["+experiment=paper_world", "curriculum=slow_first"])
     # slow: 10,000 alone − 500, frozen 6,000, then 24,000; each fast: 6,000 − 500 + 24,000
     assert trial_updates(slow_first) == (9_500 + 24_000) + 2 * (5_500 + 24_000) == 92_500
     peaks = {"fp32": 100.0, "bf16": 200.0}
@@ -109,7 +109,7 @@ def _archived_trial(root: Path, cfg: Any, seed: int, steps: list[int], **meta: A
 
     from mrbench.store.runs import stored_config
 
-    folder = root / "curriculum" / f"curriculum={cfg.curriculum.name}" / f"seed={seed}"
+    folder = root / str(cfg.run.experiment) / f"curriculum={cfg.curriculum.name}" / f"seed={seed}"
     folder.mkdir(parents=True)
     OmegaConf.save(OmegaConf.create(stored_config(cfg)), folder / "config.yaml")
     rows = "".join(f"{k},{s}\n" for k, s in enumerate(steps))
@@ -123,7 +123,7 @@ def test_the_projection_takes_the_archives_test_runs_and_times_by_hand(tmp_path:
     from mrbench.bench.project import project
     from mrbench.machine import cpu_info
 
-    none = compose(["+experiment=curriculum", "curriculum=none"])
+    none = compose(["+experiment=paper_world", "curriculum=none"])
     hour = {"started": "2026-12-16T22:00:00+00:00", "ended": "2026-12-16T23:00:00+00:00"}
     here = {"cpu": cpu_info(), **hour}
     # test runs of 200 steps; the peak it sampled while it ran (run.peak_every), 36 s of it
@@ -131,7 +131,7 @@ def test_the_projection_takes_the_archives_test_runs_and_times_by_hand(tmp_path:
     _archived_trial(tmp_path, none, 0, [100, 300], **here, **sampled)
     _archived_trial(tmp_path, none, 1, [200], **here, resumed="2026-12-16T22:30:00+00:00")
     _archived_trial(tmp_path, none, 2, [200], **hour, cpu={"model": "elsewhere"})
-    other = compose(["+experiment=curriculum", "curriculum=none", "arena.outer_width=2.5"])
+    other = compose(["+experiment=paper_world", "curriculum=none", "arena.outer_width=2.5"])
     _archived_trial(tmp_path, other, 3, [500], **here)  # another arena: not this experiment
     results = {
         "matmul_peak_gflops_per_core": {"fp32": 40.0, "bf16": 80.0},
@@ -184,7 +184,7 @@ def test_the_updates_convolutions_are_timed_at_their_shapes() -> None:
 def test_the_convolutions_only_bound_replaces_each_updates_cost_by_hand() -> None:
     from mrbench.bench.project import trial_seconds
 
-    none = compose(["+experiment=curriculum", "curriculum=none"])
+    none = compose(["+experiment=paper_world", "curriculum=none"])
     rates = {"3_robots": 10.0, "3_robots_updates": 5.0}
     # 30,000 steps × (0.1 s + 3 × 0.02 s) + 60 evaluations × 10 × 200 × 2 ms
     assert trial_seconds(none, rates, 0.002, 200, update_s=0.02) == pytest.approx(4_800 + 240)

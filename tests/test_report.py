@@ -747,3 +747,45 @@ def test_the_reasons_for_c_are_set_side_by_side_paired_by_seed(tmp_path: Path) -
     assert rows[(jammed, "`paper_world`")][1].startswith("0.5 [")  # 0 and 1 window
     area = "(c)'s measure: mean test-run steps over the three-robot evaluations"
     assert rows[(area, "`paper_world`")][2].startswith("+0.0 [")  # same steps, same seeds
+
+
+def test_c_at_equal_environment_steps_leaves_the_curriculums_solo_stage_out(
+    tmp_path: Path,
+) -> None:
+    # must catch: the window taken from every evaluation (the solo one included), from one
+    # condition only, or not applied (the row equal to (c)'s measure)
+    runs = tmp_path / "runs"
+    scores = {"curriculum=none": [100, 200, 300, 400], "curriculum=slow_first": [500, 10, 20, 30]}
+    for experiment, world in (("curriculum", "first"), ("paper_world", "paper")):
+        for condition, steps in scores.items():
+            for seed in (0, 1):
+                folder = make_trial(
+                    runs,
+                    condition,
+                    seed,
+                    [0] * 4,
+                    [0] * 4,
+                    steps,
+                    experiment=experiment,
+                    world=world,
+                )
+                _staged(folder, seed, world == "paper")
+                if "slow_first" in condition:  # a solo evaluation, then three-robot ones
+                    evals = pd.read_csv(folder / "eval.csv")
+                    evals["env_step"] += 500
+                    evals.loc[evals["eval"] == 0, "present"] = "slow"
+                    evals.to_csv(folder / "eval.csv", index=False)
+    experiments = load([runs])
+    report(experiments["paper_world"], tmp_path / "pw", experiments["curriculum"], experiments)
+    summary = (tmp_path / "pw" / "summary.md").read_text()
+    # three-robot evaluations: none at 500-2,000, curriculum at 1,500-2,500: shared 1,500-2,000
+    assert "`paper_world`: 1,500 to 2,000" in summary
+    row = next(
+        line
+        for line in summary.splitlines()
+        if "at equal environment steps" in line and "`paper_world`" in line
+    )
+    cells = [c.strip() for c in row.split("|")][3:6]
+    # none (300 + 400) / 2, curriculum (10 + 20) / 2; (c)'s own measure is 250 against 20
+    assert cells[:2] == ["350.0 [350.0, 350.0] (n = 2)", "15.0 [15.0, 15.0] (n = 2)"]
+    assert cells[2].startswith("-335.0 [") and cells[2].endswith("higher on 0 of 2")

@@ -22,10 +22,11 @@ NOT_THE_EXPERIMENT = {"seed", "agent.precision", "device", "threads"}
 
 
 def paper_jobs(overrides: list[str]) -> list[Any]:
-    """The composed configs of the trials `mrbench run +experiment=curriculum` launches."""
+    """The composed configs of the trials `mrbench run +experiment=paper_world` launches
+    (`make reproduce`): the paper's comparison in the paper's world."""
     from mrbench.precheck import expand
 
-    return [compose(j) for j in expand([*overrides, "+experiment=curriculum"], multirun=False)]
+    return [compose(j) for j in expand([*overrides, "+experiment=paper_world"], multirun=False)]
 
 
 def casts(jobs: list[Any]) -> list[list[str]]:

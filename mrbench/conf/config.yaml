@@ -57,7 +57,7 @@ hydra:
     app_name: mrbench run
     header: |
       mrbench run: train and evaluate trials (one seed of one condition each) into runs/.
-      The paper: `mrbench run +experiment=curriculum`; a quick look: `+experiment=smoke`.
+      The paper: `mrbench run +experiment=paper_world`; a quick look: `+experiment=smoke`.
     template: |
       ${hydra.help.header}
       == Configuration groups ==

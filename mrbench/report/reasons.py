@@ -6,7 +6,9 @@ the same start poses and first networks in both conditions).
 learns alone first; and the fast robots learn better beside a slow robot whose policy does
 not change. Each has a row, counted in the robots' own learning steps over the part of
 training the curriculum changes (its fixed stages), beside (c)'s own measure, the way round
-the robots drove, and which robot ended the late test runs.
+the robots drove, and which robot ended the late test runs. (c)'s measure is counted twice:
+against three-robot steps, as the verdict counts it, and over the environment steps both
+conditions evaluate all robots at, where the curriculum's stage alone is not free.
 """
 
 from __future__ import annotations
@@ -26,12 +28,14 @@ from mrbench.report.stats import paired
 
 @dataclass(frozen=True)
 class Robots:
-    """Who is slow and who is fast, and each robot's learning steps in the curriculum's
-    fixed stages (10,000 for the slow robot alone, 6,000 for the fast ones beside it)."""
+    """Who is slow and who is fast, each robot's learning steps in the curriculum's fixed
+    stages (10,000 for the slow robot alone, 6,000 for the fast ones beside it), and the
+    environment steps at which every trial of both conditions evaluates all robots."""
 
     slow: str
     fast: list[str]
     spans: dict[str, int]
+    shared: tuple[int, int]  # first and last environment step, both included
 
 
 @dataclass(frozen=True)
@@ -65,10 +69,24 @@ def _late_ended_by_slow(cond: Condition, trial: TrialData, robots: Robots) -> fl
     return float(100 * stages.ended_by(ev, robots.slow).mean())
 
 
+def _equal_env_steps(cond: Condition, trial: TrialData, robots: Robots) -> float:
+    """(c)'s measure over the three-robot evaluations inside `robots.shared`: the two
+    conditions compared at the same environment steps (NaN: none inside)."""
+    means = figures.eval_means(trial).query("~solo")
+    first, last = robots.shared
+    inside = means[(means["env_step"] >= first) & (means["env_step"] <= last)]
+    return float(inside["steps"].mean()) if len(inside) else float("nan")
+
+
 MEASURES: Final = (
     Measure(
         "(c)'s measure: mean test-run steps over the three-robot evaluations",
         lambda cond, trial, robots: figures.area(trial),
+    ),
+    Measure(
+        "(c)'s measure at equal environment steps: mean test-run steps over the three-robot "
+        "evaluations inside the environment steps both conditions evaluate at",
+        _equal_env_steps,
     ),
     Measure(
         "§4.2's first reason: the slow robot's wall collisions / window, its first learning steps",
@@ -101,8 +119,9 @@ def robots(exp: Experiment) -> Robots | None:
     curriculum with fixed stages)."""
     agents = exp.trials[0].config["robots"]["agents"]
     order = stages.by_speed(agents)
+    without = _condition(exp, settings().paper_conditions[0])
     cond = _condition(exp, settings().paper_conditions[1])
-    if cond is None:
+    if cond is None or without is None:
         return None
     plan = cond.trials[0].config["curriculum"]["stages"]
     spans = {
@@ -110,7 +129,11 @@ def robots(exp: Experiment) -> Robots | None:
     }
     if not all(spans.values()):
         return None
-    return Robots(order[0], order[1:], spans)
+    evaluated = [
+        figures.eval_means(t).query("~solo")["env_step"] for t in without.trials + cond.trials
+    ]
+    shared = (max(int(e.min()) for e in evaluated), min(int(e.max()) for e in evaluated))
+    return Robots(order[0], order[1:], spans, shared)
 
 
 def _condition(exp: Experiment, curriculum: str) -> Condition | None:
@@ -175,10 +198,17 @@ def section(
             f"`{name}`: " + ", ".join(f"{a} {s:,}" for a, s in found.spans.items())
             for name, (_, found, _, _) in worlds.items()
         )
-        + "), counted in both conditions. A contact is charged as the world's rule says "
-        "(`robots.contact`: both robots, or the one that made it), so that row compares "
-        "the conditions within a world, not the worlds. `–`: not recorded by those trials "
-        "(the first world's test runs credited ends in a fixed order).",
+        + "), counted in both conditions. The environment steps both conditions evaluate "
+        "all robots at: "
+        + "; ".join(
+            f"`{name}`: {found.shared[0]:,} to {found.shared[1]:,}"
+            for name, (_, found, _, _) in worlds.items()
+        )
+        + " (the curriculum's first three-robot evaluation to the last one without it). "
+        "A contact is charged as the world's rule says (`robots.contact`: both robots, or the "
+        "one that made it), so that row compares the conditions within a world, not the worlds. "
+        "`–`: not recorded by those trials (the first world's test runs credited "
+        "ends in a fixed order).",
         "",
         "| measure | world | without curriculum | with curriculum | with − without, paired |",
         "|---|---|---|---|---|",

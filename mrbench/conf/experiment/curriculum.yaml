@@ -1,7 +1,7 @@
 # @package _global_
 # The paper's comparison (§4.2) in the first world (results/curriculum/): 10 seeds ×
 # {no curriculum, curriculum}, as one multirun. The paper's world: +experiment=paper_world.
-#   mrbench run +experiment=curriculum          (make reproduce)
+#   mrbench run +experiment=curriculum          (make reproduce EXPERIMENT=curriculum)
 defaults:
   - override /world: first   # results/curriculum/'s world (conf/world/first.yaml)
 

@@ -2,7 +2,7 @@
 # The paper's comparison (§4.2) in the paper's world (conf/world/paper.yaml: the restart
 # turns clockwise, a contact is charged to the robot that made it): 10 seeds ×
 # {no curriculum, curriculum}, beside the first world's (+experiment=curriculum).
-#   mrbench run +experiment=paper_world          (make reproduce EXPERIMENT=paper_world)
+#   mrbench run +experiment=paper_world          (make reproduce)
 defaults:
   - override /world: paper
 

@@ -1,4 +1,4 @@
 - seed=0
 - curriculum=none
 - +experiment=paper_world
-- run.dir=/work/runs-paper
+- run.dir=/work/runs-fixed

@@ -1,4 +1,4 @@
 - seed=4
 - curriculum=slow_first
 - +experiment=paper_world
-- run.dir=/work/runs-paper
+- run.dir=/work/runs-fixed

@@ -1,4 +1,0 @@
-- seed=1
-- curriculum=none
-- +experiment=paper_world
-- run.dir=/work/runs-fixed

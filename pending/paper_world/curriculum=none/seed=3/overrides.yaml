@@ -1,4 +1,0 @@
-- seed=3
-- curriculum=none
-- +experiment=paper_world
-- run.dir=/work/runs-fixed

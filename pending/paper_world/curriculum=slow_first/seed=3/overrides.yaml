@@ -1,4 +1,0 @@
-- seed=3
-- curriculum=slow_first
-- +experiment=paper_world
-- run.dir=/work/runs-fixed

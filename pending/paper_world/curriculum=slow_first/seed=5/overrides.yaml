@@ -1,4 +1,0 @@
-- seed=5
-- curriculum=slow_first
-- +experiment=paper_world
-- run.dir=/work/runs-fixed
