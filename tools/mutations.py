@@ -578,6 +578,16 @@ MUTATIONS = (
         ("tests/test_report.py::test_the_reasons_for_c_are_set_side_by_side_paired_by_seed",),
     ),
     Mutation(
+        "(c) at equal environment steps: the window taken from every evaluation, solo ones too",
+        "mrbench/report/reasons.py",
+        'figures.eval_means(t).query("~solo")["env_step"] for t in without.trials + cond.trials',
+        'figures.eval_means(t)["env_step"] for t in without.trials + cond.trials',
+        (
+            "tests/test_report.py::"
+            "test_c_at_equal_environment_steps_leaves_the_curriculums_solo_stage_out",
+        ),
+    ),
+    Mutation(
         "a jammed window needs more than 90 % of its steps",
         "mrbench/report/collisions.py",
         '    return float((worst >= JAMMED * train["steps"]).sum())',
