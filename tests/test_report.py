@@ -789,3 +789,61 @@ def test_c_at_equal_environment_steps_leaves_the_curriculums_solo_stage_out(
     # none (300 + 400) / 2, curriculum (10 + 20) / 2; (c)'s own measure is 250 against 20
     assert cells[:2] == ["350.0 [350.0, 350.0] (n = 2)", "15.0 [15.0, 15.0] (n = 2)"]
     assert cells[2].startswith("-335.0 [") and cells[2].endswith("higher on 0 of 2")
+
+
+def test_the_verdicts_read_the_papers_conditions_beside_a_variant_of_them(tmp_path: Path) -> None:
+    # must catch: the no-curriculum condition taken as the last one with that curriculum
+    # (`curriculum=none,world=first`) or the first (`arena=oval,curriculum=none` sorts before
+    # `curriculum=none`), in the verdicts, the statistics or the variants' table
+    runs = tmp_path / "runs"
+    folders = {
+        "curriculum=none": ("none", 100),
+        "curriculum=slow_first": ("slow_first", 300),
+        "arena=oval,curriculum=none": ("none", 400),
+        "curriculum=none,world=first": ("none", 500),
+    }
+    for name, (curriculum, score) in folders.items():
+        for seed in range(4):
+            made = make_trial(
+                tmp_path / "made" / name,
+                f"curriculum={curriculum}",
+                seed,
+                [4, 2, 2, 2],
+                [8, 8, 4, 4],
+                [score + seed] * 4,
+            )
+            dest = runs / "exp" / name / f"seed={seed}"
+            dest.parent.mkdir(parents=True, exist_ok=True)
+            made.rename(dest)
+    exp = load([runs])["exp"]
+    report(exp, tmp_path / "out")
+    summary = (tmp_path / "out" / "summary.md").read_text()
+    assert (
+        "(c) the curriculum speeds learning up: **reproduced**: P(curriculum learns faster) = 1.00"
+        in summary
+    )
+    assert "- P(curriculum > no curriculum) on final scores: 1.00" in summary
+    # the variants beside the paper's conditions, seed 0: final 400 / 500 beside none 100
+    assert "| arena=oval,curriculum=none | 0 | 400.0 | 100.0 | 300.0 |" in summary
+    assert "| none,world=first | 0 | 500.0 | 100.0 | 300.0 |" in summary
+    assert exp.paper("none") is exp.conditions["curriculum=none"]
+
+
+def test_a_report_again_drops_the_figures_it_no_longer_draws_and_keeps_other_files(
+    tmp_path: Path,
+) -> None:
+    # must catch: an earlier report's Fig. 6 left beside a summary that has no condition
+    # without curriculum any more, or a file of the user's in the folder deleted
+    first, second = tmp_path / "first", tmp_path / "second"
+    for seed in (0, 1):
+        for root in (first, second):
+            make_trial(root, "curriculum=slow_first", seed, [4, 2, 2, 2], [8, 8, 4, 4], [300] * 4)
+        make_trial(first, "curriculum=none", seed, [4, 2, 2, 2], [8, 8, 4, 4], [100] * 4)
+    out = tmp_path / "out"
+    report(load([first])["exp"], out)
+    assert (out / "fig6_collisions.png").is_file()
+    (out / "my_notes.txt").write_text("mine")
+    report(load([second])["exp"], out)
+    assert not list(out.glob("fig6_collisions.*"))
+    assert (out / "my_notes.txt").read_text() == "mine"
+    assert (out / "fig9_curriculum.png").is_file() and (out / "summary.md").is_file()

@@ -588,6 +588,27 @@ MUTATIONS = (
         ),
     ),
     Mutation(
+        "the paper's no-curriculum condition: the first with that curriculum, a variant too",
+        "mrbench/report/aggregate.py",
+        '        exact = self.conditions.get(f"curriculum={curriculum}")',
+        "        exact = next((c for c in self.conditions.values()"
+        " if c.curriculum == curriculum), None)",
+        (
+            "tests/test_report.py::"
+            "test_the_verdicts_read_the_papers_conditions_beside_a_variant_of_them",
+        ),
+    ),
+    Mutation(
+        "a report again leaves an earlier report's figure it no longer draws",
+        "mrbench/report/summary.py",
+        "            if path.is_file() and path.stem in OWN_STEMS and path.name not in made:",
+        "            if False:",
+        (
+            "tests/test_report.py::"
+            "test_a_report_again_drops_the_figures_it_no_longer_draws_and_keeps_other_files",
+        ),
+    ),
+    Mutation(
         "a jammed window needs more than 90 % of its steps",
         "mrbench/report/collisions.py",
         '    return float((worst >= JAMMED * train["steps"]).sum())',

@@ -14,6 +14,7 @@ from typing import Any, Final
 import pandas as pd
 import yaml
 
+from mrbench.report.settings import settings
 from mrbench.store.runs import RETEST_DIR, config_diff, upgrade
 
 
@@ -64,6 +65,22 @@ class Experiment:
     @property
     def trials(self) -> list[TrialData]:
         return [t for c in self.conditions.values() for t in c.trials]
+
+    def paper(self, curriculum: str) -> Condition | None:
+        """The condition the verdicts read for `curriculum`: the one named
+        `curriculum=<name>` alone, not a variant of it run beside it (`world=first`,
+        `train.steps=…`), else the only condition with that curriculum (a variant experiment
+        of its own); None where there is none, or several and none is named so."""
+        exact = self.conditions.get(f"curriculum={curriculum}")
+        if exact is not None:
+            return exact
+        found = [c for c in self.conditions.values() if c.curriculum == curriculum]
+        return found[0] if len(found) == 1 else None
+
+    def is_paper(self, cond: Condition) -> bool:
+        """Whether `cond` is what the verdicts read for the paper's curriculum it runs."""
+        paper = cond.curriculum in settings().paper_conditions
+        return paper and self.paper(cond.curriculum) is cond
 
 
 def _read_trial(meta_path: Path) -> TrialData | str:

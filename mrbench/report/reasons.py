@@ -119,8 +119,8 @@ def robots(exp: Experiment) -> Robots | None:
     curriculum with fixed stages)."""
     agents = exp.trials[0].config["robots"]["agents"]
     order = stages.by_speed(agents)
-    without = _condition(exp, settings().paper_conditions[0])
-    cond = _condition(exp, settings().paper_conditions[1])
+    without = exp.paper(settings().paper_conditions[0])
+    cond = exp.paper(settings().paper_conditions[1])
     if cond is None or without is None:
         return None
     plan = cond.trials[0].config["curriculum"]["stages"]
@@ -134,10 +134,6 @@ def robots(exp: Experiment) -> Robots | None:
     ]
     shared = (max(int(e.min()) for e in evaluated), min(int(e.max()) for e in evaluated))
     return Robots(order[0], order[1:], spans, shared)
-
-
-def _condition(exp: Experiment, curriculum: str) -> Condition | None:
-    return next((c for c in exp.conditions.values() if c.curriculum == curriculum), None)
 
 
 def _per_seed(cond: Condition, measure: Measure, robots: Robots) -> dict[int, float]:
@@ -181,8 +177,8 @@ def section(
     worlds = {}
     for name, exp in exps.items():
         found = robots(exp)
-        without = _condition(exp, settings().paper_conditions[0])
-        with_c = _condition(exp, settings().paper_conditions[1])
+        without = exp.paper(settings().paper_conditions[0])
+        with_c = exp.paper(settings().paper_conditions[1])
         if found is not None and without is not None and with_c is not None:
             worlds[name] = (exp, found, without, with_c)
     if not worlds:

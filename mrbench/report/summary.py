@@ -261,12 +261,11 @@ Verdict = tuple[str, tuple[str, str], tuple[str, str]]
 def verdicts(exp: Experiment, overtakes: pd.DataFrame) -> list[Verdict]:
     """The three verdicts of one experiment, each with the paper's words and its criterion;
     `overtakes` is figures.overtake_table(exp)."""
-    by_curriculum = {c.curriculum: c for c in exp.conditions.values()}
-    with_c, without = by_curriculum.get("slow_first"), by_curriculum.get("none")
+    with_c, without = exp.paper("slow_first"), exp.paper("none")
     nones = [c for c in exp.conditions.values() if c.curriculum == "none"]
     walls = (
         collisions.verdict_walls_then_robots(without)
-        if len(nones) < 2
+        if without is not None or len(nones) < 2
         else ("per condition", "several no-curriculum conditions: each in the screen section")
     )
     return [
@@ -299,7 +298,6 @@ def write(
     paper: Experiment | None = None,
     others: dict[str, Experiment] | None = None,
 ) -> Path:
-    by_curriculum = {c.curriculum: c for c in exp.conditions.values()}
     lines = [f"# {exp.name}: summary", ""]
     lines += ["## Trials", ""]
     for cond in exp.conditions.values():
@@ -309,7 +307,7 @@ def write(
         )
     if exp.name in settings().paper_experiments:
         for cond in exp.conditions.values():
-            if cond.curriculum not in settings().paper_conditions:
+            if not exp.is_paper(cond):
                 continue  # a variant, not one of the paper's 10-seed conditions
             missing = sorted(set(range(settings().paper_seeds)) - set(cond.seeds))
             if missing:
@@ -373,7 +371,7 @@ def write(
             f"{_fmt_steps(reach['multi_step'])} "
             f"three-robot steps, {_fmt_steps(reach['env_step'])} environment steps"
         )
-    with_c, without = by_curriculum.get("slow_first"), by_curriculum.get("none")
+    with_c, without = exp.paper("slow_first"), exp.paper("none")
     if with_c and without:
         comp = prob_improvement(final_scores(with_c), final_scores(without))
         lines.append(
@@ -421,9 +419,7 @@ def _worlds_section(exp: Experiment, others: dict[str, Experiment]) -> list[str]
     found = _beside(exp, others)
     rows = []
     for name, world in found.items():
-        paper_conditions = [
-            c for c in world.conditions.values() if c.curriculum in settings().paper_conditions
-        ]
+        paper_conditions = [c for c in world.conditions.values() if world.is_paper(c)]
         by_seed = finals_by_seed(world)
         rows.append(
             worlds.World(
@@ -566,8 +562,9 @@ def _retest_section(exp: Experiment) -> list[str]:
             "",
             *stages.markdown(retests.by_seed(exp, name)),
         ]
-    names = {c.curriculum: c.name for c in exp.conditions.values()}
-    if "slow_first" not in names or "none" not in names:
+    papers = {c: exp.paper(c) for c in ("slow_first", "none")}
+    names = {c: cond.name for c, cond in papers.items() if cond is not None}
+    if len(names) < 2:
         return lines
     labels = {
         retests.AS_RUN_READING: "as run (heading clockwise)",
@@ -683,6 +680,21 @@ def _video(exp: Experiment, out: Path) -> dict[str, str]:
     }
 
 
+# the names of the files a report writes (fig6_collisions.png, .svg, .csv, …); any other
+# file in its folder is the user's and stays
+OWN_STEMS: Final = frozenset(
+    (
+        "fig6_collisions",
+        "fig9_curriculum",
+        "overtakes",
+        "trajectory",
+        "longest_test_run",
+        "worlds",
+        "summary",
+    )
+)
+
+
 def report(
     exp: Experiment,
     out: Path,
@@ -696,7 +708,7 @@ def report(
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}.", suffix=".tmp"))
     try:
-        without = next((c for c in exp.conditions.values() if c.curriculum == "none"), None)
+        without = exp.paper("none")
         if without is not None:
             figures.fig6(exp, without, tmp)
         figures.fig9(exp, tmp)
@@ -707,6 +719,10 @@ def report(
             worlds.figure(beside, tmp)
         write(exp, tmp, over, chosen, paper, others)
         out.mkdir(exist_ok=True)
+        made = {path.name for path in tmp.iterdir()}
+        for path in out.iterdir():  # an earlier report's figure this one no longer draws
+            if path.is_file() and path.stem in OWN_STEMS and path.name not in made:
+                path.unlink()
         for path in sorted(tmp.iterdir()):
             os.replace(path, out / path.name)
     finally:

@@ -17,15 +17,18 @@ def side_by_side(exp: Experiment, finals: dict[str, dict[int, float]]) -> pd.Dat
     """One row per variant and seed it ran: its final score beside those of the paper's
     conditions on that seed (`finals`: condition → seed → final score; seeds a variant
     lacks a score for are left out)."""
-    paper = {c.curriculum: c.name for c in exp.conditions.values()}
+    paper = {c: cond.name for c in settings().paper_conditions if (cond := exp.paper(c))}
+    if not paper:  # nothing to set them beside (the screen: its own section)
+        return pd.DataFrame()
     rows = []
     for cond in exp.conditions.values():
-        if cond.curriculum in settings().paper_conditions:
+        if exp.is_paper(cond):
             continue
         for seed in cond.seeds:
             if seed not in finals.get(cond.name, {}):
                 continue
-            row = {"variant": cond.curriculum, "seed": seed, "final": finals[cond.name][seed]}
+            variant = cond.name.removeprefix("curriculum=")  # slow_first_best, none,world=first
+            row = {"variant": variant, "seed": seed, "final": finals[cond.name][seed]}
             for curriculum in settings().paper_conditions:
                 name = paper.get(curriculum)
                 row[curriculum] = finals.get(name, {}).get(seed, np.nan) if name else np.nan

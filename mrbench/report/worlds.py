@@ -115,7 +115,7 @@ def figure(exps: dict[str, Experiment], out: Path) -> pd.DataFrame:
         colour = figures.colours(exp)
         for cond in exp.conditions.values():
             band = figures.eval_band(cond, "steps", solo=False)
-            if band.empty or cond.curriculum not in settings().paper_conditions:
+            if band.empty or not exp.is_paper(cond):
                 continue  # the variants have their own figures
             left.plot(
                 band["multi_step"],
@@ -132,7 +132,7 @@ def figure(exps: dict[str, Experiment], out: Path) -> pd.DataFrame:
                 alpha=0.15,
             )
             tables.append(_tidy(band, name, figures.label(cond), "test-run steps", "steps"))
-        without = next((c for c in exp.conditions.values() if c.curriculum == "none"), None)
+        without = exp.paper("none")
         if without is None:
             continue
         fig6 = figures.fig6_table(without).reset_index()
