@@ -122,3 +122,19 @@ def test_the_job_part_of_a_hydra_compose_is_what_compose_makes() -> None:
     kept = compose(overrides)
     assert "hydra" not in kept and OmegaConf.to_yaml(kept) == OmegaConf.to_yaml(fresh)
     assert OmegaConf.is_struct(kept) and OmegaConf.is_struct(fresh)
+
+
+def test_the_budget_experiment_lands_beside_the_papers_world_as_a_variant() -> None:
+    # must catch: its steps set in the file's body (then its folder is the paper's
+    # `curriculum=none` and its trials would be refused there, or overwrite it), or another world
+    from mrbench.precheck import expand
+    from mrbench.store.runs import trial_dir
+
+    jobs = expand(["+experiment=budget"], multirun=False)
+    assert len(jobs) == 10
+    cfg = compose(jobs[3])
+    assert (cfg.train.steps, cfg.curriculum.name, cfg.seed) == (40_000, "none", 3)
+    assert (cfg.robots.restart.turn, cfg.robots.contact) == ("clockwise", "maker")
+    assert cfg.agent.precision == "fp32"
+    folder = trial_dir(cfg, jobs[3])
+    assert folder.parts[-3:] == ("paper_world", "curriculum=none,train.steps=40000", "seed=3")
