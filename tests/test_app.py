@@ -35,6 +35,7 @@ def test_every_experiment_composes_for_each_of_its_jobs(experiment: str) -> None
         "variants": (10, {"slow_first_best", "slow_first_eps"}, "curriculum"),
         "paper_world": (20, paper, "paper_world"),
         "screen": (15, {"none"}, "screen"),  # 5 seeds × 3 readings of the world
+        "budget": (10, {"none"}, "paper_world"),  # beside the paper's conditions
     }.get(experiment, (4, paper, experiment))
     conditions, folders = set(), set()
     for job in jobs:

@@ -1,4 +1,0 @@
-- seed=1
-- world=clockwise
-- +experiment=screen
-- run.dir=/work/runs-screen
