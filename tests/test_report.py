@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -689,10 +690,14 @@ def _staged(folder: Path, seed: int, paper: bool) -> None:
         evals.to_csv(folder / "eval.csv", index=False)
 
 
-def test_the_reasons_for_c_are_set_side_by_side_paired_by_seed(tmp_path: Path) -> None:
-    # must catch: a robot's span taken from the wrong stage (6,000 for the slow robot), its
-    # frozen or absent windows counted, the difference taken without − with, the first
-    # world's fixed-order ends shown as if they were who made the contact
+def _both_worlds_reported(
+    tmp_path: Path,
+    steps: Callable[[str, int], list[float]],
+    edit: Callable[[str, Path], None] | None = None,
+) -> str:
+    """Staged trials of the paper's two conditions, seeds 0-1, in the first world and the
+    paper's (`steps`: condition, seed → test-run steps per evaluation; `edit`: a last change
+    to each folder), and the summary of the paper world's report beside the first world."""
     runs = tmp_path / "runs"
     for experiment, world in (("curriculum", "first"), ("paper_world", "paper")):
         for condition in ("curriculum=none", "curriculum=slow_first"):
@@ -703,14 +708,23 @@ def test_the_reasons_for_c_are_set_side_by_side_paired_by_seed(tmp_path: Path) -
                     seed,
                     [0] * 4,
                     [0] * 4,
-                    [100 + 100 * seed] * 4,
+                    steps(condition, seed),
                     experiment=experiment,
                     world=world,
                 )
                 _staged(folder, seed, world == "paper")
+                if edit is not None:
+                    edit(condition, folder)
     experiments = load([runs])
     report(experiments["paper_world"], tmp_path / "pw", experiments["curriculum"], experiments)
-    summary = (tmp_path / "pw" / "summary.md").read_text()
+    return (tmp_path / "pw" / "summary.md").read_text()
+
+
+def test_the_reasons_for_c_are_set_side_by_side_paired_by_seed(tmp_path: Path) -> None:
+    # must catch: a robot's span taken from the wrong stage (6,000 for the slow robot), its
+    # frozen or absent windows counted, the difference taken without − with, the first
+    # world's fixed-order ends shown as if they were who made the contact
+    summary = _both_worlds_reported(tmp_path, lambda condition, seed: [100 + 100 * seed] * 4)
     rows = {
         tuple(cells[1:3]): cells[3:6]
         for line in summary.splitlines()
@@ -754,30 +768,16 @@ def test_c_at_equal_environment_steps_leaves_the_curriculums_solo_stage_out(
 ) -> None:
     # must catch: the window taken from every evaluation (the solo one included), from one
     # condition only, or not applied (the row equal to (c)'s measure)
-    runs = tmp_path / "runs"
     scores = {"curriculum=none": [100, 200, 300, 400], "curriculum=slow_first": [500, 10, 20, 30]}
-    for experiment, world in (("curriculum", "first"), ("paper_world", "paper")):
-        for condition, steps in scores.items():
-            for seed in (0, 1):
-                folder = make_trial(
-                    runs,
-                    condition,
-                    seed,
-                    [0] * 4,
-                    [0] * 4,
-                    steps,
-                    experiment=experiment,
-                    world=world,
-                )
-                _staged(folder, seed, world == "paper")
-                if "slow_first" in condition:  # a solo evaluation, then three-robot ones
-                    evals = pd.read_csv(folder / "eval.csv")
-                    evals["env_step"] += 500
-                    evals.loc[evals["eval"] == 0, "present"] = "slow"
-                    evals.to_csv(folder / "eval.csv", index=False)
-    experiments = load([runs])
-    report(experiments["paper_world"], tmp_path / "pw", experiments["curriculum"], experiments)
-    summary = (tmp_path / "pw" / "summary.md").read_text()
+
+    def solo_first(condition: str, folder: Path) -> None:
+        if "slow_first" in condition:  # a solo evaluation, then three-robot ones
+            evals = pd.read_csv(folder / "eval.csv")
+            evals["env_step"] += 500
+            evals.loc[evals["eval"] == 0, "present"] = "slow"
+            evals.to_csv(folder / "eval.csv", index=False)
+
+    summary = _both_worlds_reported(tmp_path, lambda condition, seed: scores[condition], solo_first)
     # three-robot evaluations: none at 500-2,000, curriculum at 1,500-2,500: shared 1,500-2,000
     assert "`paper_world`: 1,500 to 2,000" in summary
     row = next(
