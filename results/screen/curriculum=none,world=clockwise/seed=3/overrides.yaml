@@ -1,0 +1,4 @@
+- seed=3
+- world=clockwise
+- +experiment=screen
+- run.dir=/work/runs-screen

@@ -1,0 +1,4 @@
+- seed=3
+- world=cover_all
+- +experiment=screen
+- run.dir=/work/runs-screen

@@ -1,0 +1,4 @@
+- seed=4
+- world=cover_all
+- +experiment=screen
+- run.dir=/work/runs-screen

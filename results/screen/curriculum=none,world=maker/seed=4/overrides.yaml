@@ -1,0 +1,4 @@
+- seed=4
+- world=maker
+- +experiment=screen
+- run.dir=/work/runs-screen
