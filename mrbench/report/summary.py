@@ -262,10 +262,10 @@ def verdicts(exp: Experiment, overtakes: pd.DataFrame) -> list[Verdict]:
     """The three verdicts of one experiment, each with the paper's words and its criterion;
     `overtakes` is figures.overtake_table(exp)."""
     with_c, without = exp.paper("slow_first"), exp.paper("none")
-    nones = [c for c in exp.conditions.values() if c.curriculum == "none"]
+    several = without is None and any(c.curriculum == "none" for c in exp.conditions.values())
     walls = (
         collisions.verdict_walls_then_robots(without)
-        if without is not None or len(nones) < 2
+        if not several  # several no-curriculum conditions, none of them the paper's (the screen)
         else ("per condition", "several no-curriculum conditions: each in the screen section")
     )
     return [
