@@ -80,6 +80,33 @@ def test_each_evaluation_starts_its_test_runs_from_its_own_draws() -> None:
     np.testing.assert_array_equal(starts[1][1], expected)
 
 
+def test_each_test_run_feeds_every_step_to_its_pass_counter_and_closes_it(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """eval.csv's `passes` is the run's own `Passes` total after one update per step and a
+    close at its end. Fails if the evaluator forgets the close (a crossing in progress when
+    the run ends is lost) or shares one counter between runs."""
+    from mrbench.trial import evaluate
+
+    class Counting(evaluate.Passes):
+        def update(self, infos: dict) -> int:
+            self.counted += 1
+            return 1
+
+        def close(self, infos: dict) -> int:
+            self.counted += 1000
+            return 1000
+
+    monkeypatch.setattr(evaluate, "Passes", Counting)
+    cfg = tiny()
+    evaluator = Evaluator(cfg, list(cfg.robots.agents), 3)
+    try:
+        rows, _ = evaluator.run(0, trial.setup(cfg).learners)
+    finally:
+        evaluator.close()
+    assert [r["passes"] for r in rows] == [r["steps"] + 1000 for r in rows]
+
+
 @pytest.mark.slow
 def test_the_slow_robot_alone_learns_to_drive_laps() -> None:
     """The slow robot alone: after a few thousand steps its greedy test runs survive far
@@ -331,3 +358,16 @@ def test_no_evaluation_falls_inside_the_warm_up() -> None:
     cfg = tiny("agent.warmup=30")
     result = trial.run(cfg)
     assert sorted(result.evals["env_step"].unique()) == [40] == trial.evaluation_steps(cfg)
+
+
+def test_a_trials_first_steps_do_not_depend_on_how_long_it_runs() -> None:
+    """The confirmatory plan (docs/preregistration.md) reads a 40,000-step no-curriculum
+    trial's first 30,000 steps as the 30,000-step condition: every row up to the shorter
+    length is the same, bit for bit. Fails if anything in the loop (ε, the replay, the
+    evaluations) were scheduled on `train.steps`."""
+    short, long = _run("train.steps=40"), _run("train.steps=70")
+    prefix = long.train[long.train["env_step"] <= 40].reset_index(drop=True)
+    pd.testing.assert_frame_equal(short.train, prefix, check_exact=True)
+    evals = long.evals[long.evals["env_step"] <= 40].reset_index(drop=True)
+    pd.testing.assert_frame_equal(short.evals, evals, check_exact=True)
+    assert len(long.evals) > len(short.evals)

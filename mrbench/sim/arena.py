@@ -184,6 +184,31 @@ class Arena:
         s = cum[nearest] + t_near * seg_len[nearest]
         return np.mod(s - self.origin, self.length)
 
+    def ray_arc(self, xy: np.ndarray) -> np.ndarray:
+        """s in [0, length) of the centre-line point on the ray from the arena's centre
+        through (x, y). (..., 2) → (...).
+
+        Both walls are convex around the centre, so each ray crosses the road once: this
+        position is continuous and strictly monotone along any path round the road, where
+        `arc_length`'s nearest point collapses an outer corner's square to one vertex and
+        jumps at an inner corner (tests/test_passes.py).
+        """
+        xy = np.asarray(xy, dtype=np.float64)
+        u = xy / np.maximum(np.hypot(xy[..., :1], xy[..., 1:]), 1e-12)  # (..., 2) unit
+        v = self.centre_vertices
+        a, d = v[:-1], np.diff(v, axis=0)  # (S, 2)
+        ux, uy = u[..., None, 0], u[..., None, 1]  # (..., 1)
+        denom = ux * d[:, 1] - uy * d[:, 0]  # u × d, (..., S)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            lam = (a[:, 0] * uy - a[:, 1] * ux) / denom  # where on the segment: a × u / u × d
+            t = (a[:, 0] * d[:, 1] - a[:, 1] * d[:, 0]) / denom  # how far out: a × d / u × d
+        hit = (lam >= 0) & (lam <= 1) & (t > 0)
+        seg = np.argmax(hit, axis=-1)  # a vertex shared by two segments: either gives its s
+        lam_hit = np.clip(np.take_along_axis(lam, seg[..., None], axis=-1)[..., 0], 0.0, 1.0)
+        cum = self._cumulative
+        s = cum[seg] + lam_hit * (cum[seg + 1] - cum[seg])
+        return np.mod(s - self.origin, self.length)
+
     def centre_pose(self, s: float) -> tuple[float, float, float]:
         """(x, y, yaw) on the centre line at arc length s, heading clockwise."""
         cum, v = self._cumulative, self.centre_vertices

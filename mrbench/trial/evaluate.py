@@ -15,7 +15,7 @@ import numpy as np
 
 from mrbench.env.multi_robot import MultiRobotEnv, step_all
 from mrbench.learn.dqn import DQNAgent
-from mrbench.trial.metrics import Overtakes, speeds_of
+from mrbench.trial.metrics import Overtakes, Passes, speeds_of
 
 EVAL_ENTROPY: Final[int] = 0x5EED_E7A1  # root of every evaluation generator
 
@@ -80,6 +80,8 @@ class Evaluator:
         self.envs = [MultiRobotEnv(cfg, mode="test", agents=self.present) for _ in range(runs)]
         self.speeds = speeds_of(cfg.robots, self.present)
         self.length = self.envs[0].arena.length
+        self.arena = self.envs[0].arena
+        self.ahead = float(cfg.robots.diameter)  # a pass is confirmed one body ahead
 
     def close(self) -> None:
         for env in self.envs:
@@ -90,7 +92,7 @@ class Evaluator:
     ) -> tuple[list[dict[str, Any]], Trace | None]:
         """Evaluation k: every test run to its end; one row per run, and the whole runs
         step by step when `trace` (for trajectories and recordings)."""
-        obs, last, rows, counters = [], [], [], []
+        obs, last, rows, counters, passes = [], [], [], [], []
         env0, traced = self.envs[0], None
         if trace:
             frame = env0.observation_space(self.present[0]).shape[1:]  # (H, W)
@@ -100,6 +102,9 @@ class Evaluator:
             o, infos = env.reset(seed=eval_seed(k, j))
             counter = Overtakes(self.speeds, self.length)
             counter.reset(infos)
+            passing = Passes(self.speeds, self.arena, self.ahead)
+            passing.reset(infos)
+            passes.append(passing)
             obs.append(o)
             last.append(infos)
             counters.append(counter)
@@ -123,6 +128,7 @@ class Evaluator:
             for j, (o, rewards, terms, truncs, infos) in zip(alive, steps, strict=True):
                 obs[j], last[j] = o, infos
                 counters[j].update(infos)
+                passes[j].update(infos)
                 row = rows[j]
                 row["steps"] += 1
                 if traced is not None:
@@ -133,10 +139,13 @@ class Evaluator:
                     row |= ended_by(self.present, infos)
                 if not any(terms.values()) and not any(truncs.values()):
                     still.append(j)
+                else:
+                    passes[j].close(infos)
             alive = still
-        for row, infos, counter in zip(rows, last, counters, strict=True):
+        for row, infos, counter, passing in zip(rows, last, counters, passes, strict=True):
             for a in self.present:
                 row[f"distance_{a}"] = infos[a]["s"]
                 row[f"laps_{a}"] = math.floor(infos[a]["s"] / self.length)
             row["overtakes"] = counter.total
+            row["passes"] = passing.total  # confirmed passes (Passes), verdict (b)
         return rows, traced

@@ -80,6 +80,87 @@ class Overtakes:
         return self.counted
 
 
+class Passes:
+    """Confirmed passes of a fast robot over a slow one in a test run (verdict (b)).
+
+    Positions are `Arena.ray_arc` of each pose, unwrapped step by step, so a corner
+    neither collapses nor jumps. With d = p_fast − p_slow, a pass over crossing m is d
+    rising from below m·L to m·L + `ahead` (one robot diameter) without falling back below
+    m·L and without a contact between the two; a crossing still short of `ahead` when the
+    run ends counts if the run did not end in a contact between the two. Only a pass with
+    both robots' net progress forward since the crossing counts (a head-on crossing is not
+    an overtake). Being passed back re-arms the crossing.
+    """
+
+    def __init__(self, speeds: dict[str, float], arena: Any, ahead: float) -> None:
+        low = min(speeds.values())
+        slow = [a for a, v in speeds.items() if v == low and low < max(speeds.values())]
+        self.pairs = [(f, s) for f in speeds if f not in slow for s in slow]
+        self.arena, self.length, self.ahead = arena, float(arena.length), float(ahead)
+        self.ray: dict[str, float] = {}  # each robot's ray_arc at the previous step
+        self.position: dict[str, float] = {}  # unwrapped
+        self.pending: dict[tuple[str, str], tuple[int, float, float] | None] = {}
+        self.counted = 0
+
+    def _d(self, pair: tuple[str, str]) -> float:
+        return self.position[pair[0]] - self.position[pair[1]]
+
+    def reset(self, infos: dict[str, dict]) -> None:
+        rays = self._rays(infos)
+        self.ray, self.position = dict(rays), dict(rays)
+        self.pending = dict.fromkeys(self.pairs)
+        self.counted = 0
+
+    def _rays(self, infos: dict[str, dict]) -> dict[str, float]:
+        names = list(infos)
+        xy = np.array([infos[a]["pose"][:2] for a in names], dtype=np.float64)  # (N, 2)
+        return dict(zip(names, map(float, self.arena.ray_arc(xy)), strict=True))
+
+    def _forward(self, pair: tuple[str, str], start: tuple[int, float, float]) -> bool:
+        _, fast0, slow0 = start
+        return self.position[pair[0]] > fast0 and self.position[pair[1]] >= slow0
+
+    def update(self, infos: dict[str, dict]) -> int:
+        """Track one step; return the passes it confirmed."""
+        rays = self._rays(infos)
+        before = dict(self.position)
+        for a, r in rays.items():
+            self.position[a] += float(self.arena.arc_step(self.ray[a], r))
+        self.ray = rays
+        new = 0
+        for pair in self.pairs:
+            f, s = pair
+            d_before, d = before[f] - before[s], self._d(pair)
+            crossing = math.floor(d / self.length)
+            if crossing > math.floor(d_before / self.length):
+                self.pending[pair] = (crossing, before[f], before[s])
+            start = self.pending[pair]
+            if start is None:
+                continue
+            if d < start[0] * self.length or s in infos[f]["touched"]:
+                self.pending[pair] = None  # fell back behind, or ran into each other
+            elif d >= start[0] * self.length + self.ahead:
+                new += self._forward(pair, start)
+                self.pending[pair] = None
+        self.counted += new
+        return new
+
+    def close(self, infos: dict[str, dict]) -> int:
+        """The run ended at the step of `infos`: a crossing still short of `ahead` counts
+        unless the two ran into each other. Returns the passes it added."""
+        new = 0
+        for pair, start in self.pending.items():
+            if start is not None and pair[1] not in infos[pair[0]]["touched"]:
+                new += self._forward(pair, start)
+            self.pending[pair] = None
+        self.counted += new
+        return new
+
+    @property
+    def total(self) -> int:
+        return self.counted
+
+
 class Window:
     """Training metrics over one window of train.window steps (Fig. 6: collisions per window)."""
 
