@@ -36,6 +36,8 @@ def test_every_experiment_composes_for_each_of_its_jobs(experiment: str) -> None
         "paper_world": (20, paper, "paper_world"),
         "screen": (15, {"none"}, "screen"),  # 5 seeds × 3 readings of the world
         "budget": (10, {"none"}, "paper_world"),  # beside the paper's conditions
+        "confirm_none": (10, {"none"}, "confirm"),  # the plan's seeds 10-19
+        "confirm_curriculum": (10, {"slow_first"}, "confirm"),
     }.get(experiment, (4, paper, experiment))
     conditions, folders = set(), set()
     for job in jobs:

@@ -138,3 +138,25 @@ def test_the_budget_experiment_lands_beside_the_papers_world_as_a_variant() -> N
     assert cfg.agent.precision == "fp32"
     folder = trial_dir(cfg, jobs[3])
     assert folder.parts[-3:] == ("paper_world", "curriculum=none,train.steps=40000", "seed=3")
+
+
+def test_the_plans_trials_land_in_the_folders_its_report_reads() -> None:
+    # must catch: a seed outside 10-19, another world, the no-curriculum trials stopping at
+    # 30,000 (no equal-budget reading), or a folder name conf/report/confirm.yaml does not name
+    from mrbench.precheck import expand
+    from mrbench.report.confirm import plan
+    from mrbench.store.runs import trial_dir
+
+    for experiment, name, steps in (
+        ("confirm_none", plan().none, 40_000),
+        ("confirm_curriculum", plan().curriculum, 30_000),
+    ):
+        jobs = expand([f"+experiment={experiment}"], multirun=False)
+        seeds = []
+        for job in jobs:
+            cfg = compose(job)
+            assert (cfg.train.steps, cfg.agent.precision) == (steps, "fp32")
+            assert (cfg.robots.restart.turn, cfg.robots.contact) == ("clockwise", "maker")
+            assert trial_dir(cfg, job).parts[-3:-1] == (plan().experiment, name)
+            seeds.append(cfg.seed)
+        assert seeds == plan().seeds == list(range(10, 20))

@@ -14,6 +14,7 @@ import pandas as pd
 
 from mrbench.report import (
     collisions,
+    confirm,
     figures,
     reasons,
     retests,
@@ -691,6 +692,7 @@ OWN_STEMS: Final = frozenset(
         "longest_test_run",
         "worlds",
         "summary",
+        "plan_tests",
     )
 )
 
@@ -718,6 +720,8 @@ def report(
         if beside := _beside(exp, others or {}):
             worlds.figure(beside, tmp)
         write(exp, tmp, over, chosen, paper, others)
+        if exp.name == confirm.plan().experiment or exp.name in settings().paper_experiments:
+            confirm.write(exp, tmp)
         out.mkdir(exist_ok=True)
         made = {path.name for path in tmp.iterdir()}
         for path in out.iterdir():  # an earlier report's figure this one no longer draws
