@@ -149,3 +149,33 @@ def test_an_intersection_of_tests_takes_the_largest_p_or_any_against() -> None:
     against = [*parts, confirm.Test("z", "", "", "", -1.0, 0.2)]
     combined = confirm.every("a", "", against)
     assert (combined.p, combined.direction) == (0.2, -1.0)
+
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+@pytest.mark.parametrize("report", sorted(ROOT.glob("reports/*/plan_tests.md")), ids=str)
+def test_no_committed_verdict_moves_with_the_bootstraps_seed(report: Path) -> None:
+    """The one interval edge a verdict reads, (b)'s upper edge against the null margin,
+    lies at least 5 Monte-Carlo errors from it in every committed report (or is absent):
+    another bootstrap seed cannot move it across. The rank tests do not resample."""
+    import re
+
+    found = re.search(
+        r"null margin: (\S+) ± (\S+) \(Monte-Carlo error\) against (\S+)", report.read_text()
+    )
+    assert found, "the report no longer prints (b)'s upper edge with its error"
+    edge, error, margin = (float(x) for x in found.groups())
+    assert abs(edge - margin) > 5 * error
+
+
+def test_an_intervals_monte_carlo_error_is_the_spread_of_its_edges_over_seeds() -> None:
+    """Fails if the error were taken from one seed, or the edges of other seeds moved
+    further than a few errors (the bootstrap not seeded by `bootstrap_seed`)."""
+    values = np.random.default_rng(3).normal(size=10)
+    est = confirm.interval(values)
+    assert est.error > 0 and est.low < values.mean() < est.high
+    again = confirm.interval(values)
+    assert (again.low, again.high) == (est.low, est.high)  # a pure function of the values
+    low, high = confirm._edges(values, 99)
+    assert abs(low - est.low) < 5 * est.error and abs(high - est.high) < 5 * est.error

@@ -1,5 +1,5 @@
 """The README's results at a glance quote the committed reports: a number left there from an
-older report, or mistyped, matches no committed summary.md and fails."""
+older report, or mistyped, matches no committed report (summary.md, plan_tests.md) and fails."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ ROOT = Path(__file__).resolve().parent.parent
 NUMBER = r"[+\-−]?\d+(?:\.\d+)?"
 INTERVAL = re.compile(rf"({NUMBER}) \[({NUMBER}), ({NUMBER})\]")  # 201.0 [165.7, 245.0]
 BAND = re.compile(r"(\d+\.\d+)[^()\d]*\(lower band (\d+\.\d+)\)")  # 0.88 … (lower band 0.53)
-CHANCE = re.compile(r"P\(curriculum (?:learns faster|> no curriculum)\) = (\d\.\d+)")
+CHANCE = re.compile(r"P\(curriculum (?:learns faster|> no curriculum|higher)\) = (\d\.\d+)")
 
 
 def value(s: str) -> str:
@@ -35,6 +35,6 @@ def glance() -> str:
 def test_the_readmes_results_are_quoted_from_a_committed_report() -> None:
     section = glance()
     found = quoted(section)
-    assert len(found) >= 7  # first world: (a) 2 intervals, (b) 2 bands, (c) 2 and a P
-    reports = set().union(*(quoted(p.read_text()) for p in ROOT.glob("reports/*/summary.md")))
+    assert len(found) >= 7  # (a)'s and (b)'s intervals in both worlds, (c)'s P
+    reports = set().union(*(quoted(p.read_text()) for p in ROOT.glob("reports/*/*.md")))
     assert not sorted(found - reports)
