@@ -126,6 +126,36 @@ def report(
             typer.echo(str(path))
 
 
+@app.command(name="compare")
+def compare_stores(
+    mine: Annotated[Path, typer.Argument(help="your experiment's folder, e.g. runs/paper_world")],
+    ref: Annotated[Path, typer.Argument(help="the reference, e.g. results/paper_world")],
+    out: Annotated[
+        Path | None, typer.Option(help="a folder for summary.md (the table and the rules)")
+    ] = None,
+) -> None:
+    """Does MINE agree with REF? One line per measure: agrees, differs or too few seeds to
+    tell; exit code 1 where something differs. Reads the tables only."""
+    from mrbench.report.compare import DIFFERS, CompareError, compare, markdown, terminal
+
+    for side, path in (("MINE", mine), ("REF", ref)):
+        if not path.is_dir():
+            raise fail(f"{side} {path}: no such folder")
+    if out is not None and out.exists() and not out.is_dir():
+        raise fail(f"--out {out}: a file, not a folder")
+    try:
+        result = compare(mine, ref)
+    except CompareError as err:
+        raise fail(str(err)) from None
+    for line in terminal(result):
+        typer.echo(line)
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "summary.md").write_text("\n".join(markdown(result, mine, ref)))
+        typer.echo(f"the table and its rules: {out / 'summary.md'}")
+    raise typer.Exit(1 if any(r.word == DIFFERS for r in result.rows) else 0)
+
+
 @app.command(name="archive")
 def archive_trials(
     runs_dir: Annotated[Path, typer.Argument(help="a run store or experiment folder")],
