@@ -131,12 +131,22 @@ def compare_stores(
     mine: Annotated[Path, typer.Argument(help="your experiment's folder, e.g. runs/paper_world")],
     ref: Annotated[Path, typer.Argument(help="the reference, e.g. results/paper_world")],
     out: Annotated[
-        Path | None, typer.Option(help="a folder for summary.md (the table and the rules)")
+        Path | None,
+        typer.Option(
+            help="a folder for summary.md (the table, its rules) and Fig. 6 and 9 overlaid"
+        ),
     ] = None,
 ) -> None:
     """Does MINE agree with REF? One line per measure: agrees, differs or too few seeds to
     tell; exit code 1 where something differs. Reads the tables only."""
-    from mrbench.report.compare import DIFFERS, CompareError, compare, markdown, terminal
+    from mrbench.report.compare import (
+        DIFFERS,
+        CompareError,
+        compare,
+        markdown,
+        overlays,
+        terminal,
+    )
 
     for side, path in (("MINE", mine), ("REF", ref)):
         if not path.is_dir():
@@ -152,7 +162,8 @@ def compare_stores(
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         (out / "summary.md").write_text("\n".join(markdown(result, mine, ref)))
-        typer.echo(f"the table and its rules: {out / 'summary.md'}")
+        overlays(result, out)
+        typer.echo(f"the table and its rules: {out / 'summary.md'}; figures: {out}/*.png")
     raise typer.Exit(1 if any(r.word == DIFFERS for r in result.rows) else 0)
 
 

@@ -87,7 +87,8 @@ def test_the_command_exits_by_what_it_found_and_refuses_bad_input(tmp_path: Path
     assert _cli(str(ref), str(ref)).returncode == 0
     out = tmp_path / "out"
     done = _cli(str(shifted), str(ref), "--out", str(out))
-    assert done.returncode == 1 and (out / "summary.md").is_file()
+    assert done.returncode == 1
+    assert {p.name for p in out.iterdir()} == {"summary.md", "fig9_compare.png", "fig6_compare.png"}
     (tmp_path / "empty").mkdir()
     (tmp_path / "file").write_text("")
     for args in (

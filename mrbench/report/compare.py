@@ -15,12 +15,13 @@ from pathlib import Path
 from typing import Any, Final
 
 import numpy as np
+import pandas as pd
 from scipy import stats
 
 from mrbench.report import confirm
 from mrbench.report.aggregate import Condition, Experiment, ReportError, TrialData, load
 from mrbench.report.collisions import three_robot
-from mrbench.report.stats import detectable_difference
+from mrbench.report.stats import detectable_difference, mean_band
 from mrbench.store.runs import config_diff
 
 AGREES: Final = "agrees"
@@ -205,6 +206,9 @@ def exact(mine: TrialData, ref: TrialData) -> str:
 
 @dataclass(frozen=True)
 class Comparison:
+    mine: Experiment
+    ref: Experiment
+    shared: list[str]  # condition names in both
     rows: list[Row]
     warnings: list[str]
     exact: list[tuple[str, str]]  # (trial, result)
@@ -254,7 +258,7 @@ def compare(mine_path: Path, ref_path: Path) -> Comparison:
     claims = (
         [(k, verdicts[0][k], verdicts[1][k]) for k in verdicts[0]] if len(verdicts) == 2 else []
     )
-    return Comparison(rows, warnings, exacts, claims)
+    return Comparison(mine, ref, shared, rows, warnings, exacts, claims)
 
 
 def _fmt(x: float) -> str:
@@ -303,3 +307,69 @@ def terminal(result: Comparison) -> list[str]:
     if result.exact:
         out.append(f"{same} of {len(result.exact)} shared trials identical row by row")
     return out
+
+
+# --- overlays --------------------------------------------------------------------------
+
+
+def _train_band(cond: Condition, column: str) -> pd.DataFrame:
+    """Per three-robot training window: the mean over seeds of `column` and its band."""
+    wide = pd.concat(
+        [three_robot(t).set_index("env_step")[column].rename(t.seed) for t in cond.trials],
+        axis=1,
+        join="inner",
+    )
+    mean, low, high = mean_band(wide.to_numpy().T)
+    return pd.DataFrame({"mean": mean, "low": low, "high": high}, index=wide.index)
+
+
+def overlays(result: Comparison, out: Path) -> list[Path]:
+    """Fig. 9 and Fig. 6 with MINE's mean curves as lines over REF's 95 % bands."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from mrbench.report.figures import eval_band, save
+
+    written = []
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.2), sharey=True, constrained_layout=True)
+    for k, name in enumerate(result.shared):
+        colour = f"C{k}"
+        ref = eval_band(result.ref.conditions[name], "steps", solo=False)
+        mine = eval_band(result.mine.conditions[name], "steps", solo=False)
+        for ax, axis in zip(axes, ("multi_step", "env_step"), strict=True):
+            ax.fill_between(
+                ref[axis],
+                ref["steps_low"],
+                ref["steps_high"],
+                color=colour,
+                alpha=0.2,
+                label=f"REF {name} (95 % band)",
+            )
+            ax.plot(mine[axis], mine["steps_mean"], "-", color=colour, label=f"MINE {name}")
+    axes[0].set(xlabel="training steps with all robots", ylabel="mean test-run steps")
+    axes[1].set(xlabel="all environment steps")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle("Fig. 9: MINE's mean over seeds (lines) over REF's bands")
+    written += save(fig, out, "fig9_compare", svg=False)
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.2), constrained_layout=True)
+    for k, name in enumerate(result.shared):
+        colour = f"C{k}"
+        for ax, column, what in zip(
+            axes, ("wall", "contacts"), ("walls", "robot contacts"), strict=True
+        ):
+            ref = _train_band(result.ref.conditions[name], column)
+            mine = _train_band(result.mine.conditions[name], column)
+            ax.fill_between(
+                ref.index, ref["low"], ref["high"], color=colour, alpha=0.2, label=f"REF {name}"
+            )
+            ax.plot(mine.index, mine["mean"], "-", color=colour, label=f"MINE {name}")
+            ax.set(xlabel="environment steps", ylabel=f"{what} per 500-step window")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8)
+    fig.suptitle("Fig. 6: MINE's mean collisions per window (lines) over REF's bands")
+    written += save(fig, out, "fig6_compare", svg=False)
+    return written
