@@ -126,3 +126,33 @@ def test_replace_overwrites_only_what_it_copies_and_keeps_the_rest(
     assert (trial / "NOTE.md").read_text() == "kept\n"
     assert (trial / "retest" / "mine.csv").read_text() == "a\n"
     assert (trial / "final.pt").exists() is False and (trial / "checkpoints" / "final.pt").is_file()
+
+
+def test_starting_a_trial_over_removes_what_it_wrote_and_nothing_else(tmp_path: Path) -> None:
+    """`run.fresh=true` clears the folder for a new trial: fails if it removes the user's
+    own files (notes, plots) or leaves any file a trial or `mrbench retest` wrote."""
+    from mrbench.store.runs import TrialFolder
+
+    folder = tmp_path / "exp" / "curriculum=none" / "seed=0"
+    written = [
+        "config.yaml",
+        "overrides.yaml",
+        "meta.json",
+        "train.csv",
+        "eval.csv",
+        "recording.rrd",
+        "checkpoints/step-000100.pt",
+        "checkpoints/final.pt",
+        "trajectories/eval-0000.npz",
+        "recording.parts/part-000000100.rrd",
+        "retest/heading.csv",
+        ".train.csv.abc.tmp",
+    ]
+    mine = ["notes.txt", "plots/a.png", "checkpoints/my_copy.bin", ".lock"]
+    for name in written + mine:
+        (folder / name).parent.mkdir(parents=True, exist_ok=True)
+        (folder / name).write_text(name)
+    TrialFolder(folder).clear()
+    left = sorted(str(p.relative_to(folder)) for p in folder.rglob("*") if p.is_file())
+    assert left == sorted(mine)
+    assert not (folder / "trajectories").exists() and (folder / "checkpoints").is_dir()

@@ -93,6 +93,23 @@ TRACES: Final = "trajectories"  # a trial folder's traced evaluations, one eval-
 AS_RUN: Final = "as-run"  # the table of a retest without overrides
 
 
+# What a trial writes into its folder, by name: all `TrialFolder.clear` removes.
+OWN_FILES: Final = (
+    "config.yaml",
+    "overrides.yaml",
+    "meta.json",
+    "train.csv",
+    "eval.csv",
+    RECORDING,
+)
+OWN_FOLDERS: Final = {
+    "checkpoints": "*.pt",
+    TRACES: "eval-*.npz",
+    "recording.parts": "part-*.rrd",
+    RETEST_DIR: "*.csv",
+}
+
+
 def trace_path(folder: Path, k: int) -> Path:
     """Where a trial folder keeps traced evaluation k."""
     return folder / TRACES / f"eval-{k:04d}.npz"
@@ -355,16 +372,19 @@ class TrialFolder:
         atomic_write(self.path / "overrides.yaml", OmegaConf.to_yaml(OmegaConf.create(overrides)))
 
     def clear(self) -> None:
-        """Start over: remove what an earlier trial left (the lock file stays)."""
-        for item in self.path.iterdir():
-            if item.name == ".lock":
-                continue
-            if item.is_dir():  # checkpoints/, trajectories/, recording.parts/
-                for sub in sorted(item.rglob("*"), reverse=True):
-                    sub.unlink() if sub.is_file() else sub.rmdir()
-                item.rmdir()
-            else:
-                item.unlink()
+        """Start over: remove what an earlier trial (and `mrbench retest` of its networks)
+        wrote, and nothing else: a user's own files in the folder stay (the lock too)."""
+        self.clear_leftovers()
+        for name in OWN_FILES:
+            with contextlib.suppress(FileNotFoundError):
+                (self.path / name).unlink()
+        for folder, pattern in OWN_FOLDERS.items():
+            where = self.path / folder
+            for path in sorted(where.glob(pattern)) if where.is_dir() else []:
+                if path.is_file():
+                    path.unlink()
+            with contextlib.suppress(OSError):  # kept where a user's file is left in it
+                where.rmdir()
 
     # lock
     @contextlib.contextmanager
