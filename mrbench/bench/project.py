@@ -156,7 +156,7 @@ def project(
         steps = mean_test_run_steps(folders) or worst
         precision = choose_precision(str(c.agent.precision), str(c.device), cpu_info())[0]
         updates = trial_updates(c)
-        # the floor of issue 13: each update as the paper's network computes it, on the
+        # the floor: each update as the paper's network computes it, on the
         # whole image; floor_ratio_needed_work: on the part of it the Q-values depend on
         whole = results.get("update_gflop_whole_image", results["update_gflop"])
         floor = floor_seconds(updates, whole, peaks, precision)

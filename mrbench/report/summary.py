@@ -159,7 +159,7 @@ def _fmt_steps(x: float) -> str:
     return "never" if np.isnan(x) else f"{x:,.0f}"
 
 
-# What reproduces where (issue 31): said once in every summary, beside the table of CPUs.
+# What reproduces where: said once in every summary, beside the table of CPUs.
 REPRODUCES: Final = (
     "What reproduces where: a trial's numbers are bit for bit the same when it runs again on "
     "the same CPU class with the same torch build and precision (the table above); on another "

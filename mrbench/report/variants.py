@@ -1,4 +1,4 @@
-"""The curriculum variants (issue 11's readings of §2.3 and §4.2) beside the paper's two
+"""The curriculum variants (two more readings of §2.3 and §4.2) beside the paper's two
 conditions, on the seeds they share: a seed fixes the world and every robot's first
 network in each condition, so the comparison is per seed (paired)."""
 

@@ -1,4 +1,4 @@
-# A reading of §4.2's "the slow robot restarts learning" for issue 11's variants: its
+# A reading of §4.2's "the slow robot restarts learning" (+experiment=variants): its
 # ε-greedy schedule starts again (0.1 → 0 over 12,500 steps) in stage 3. By default it goes
 # on from stage 1, so the slow robot learns again at ε ≈ 0.001 (seeds 0–2) and cannot
 # explore out of a bad frozen policy.

@@ -1,5 +1,5 @@
 # @package _global_
-# Issue 29's screen: each reading of the paper's world (conf/world/) on 5 seeds without
+# The screen of the world's rules: each reading of the paper's world (conf/world/) on 5 seeds without
 # curriculum, fp32 like the paper experiment; the first world's seeds 0-4 of
 # results/curriculum/ are the baseline:
 #   mrbench run +experiment=screen
