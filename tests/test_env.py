@@ -182,3 +182,28 @@ def test_the_learner_takes_the_frame_stack_the_env_gives_at_any_camera_size() ->
     assert agent.replay.frames.shape[1:] == (36, 64)
     assert 0 <= agent.act(obs["slow"], Mode.GREEDY) < env.action_space("slow").n
     env.close()
+
+
+def test_wrong_actions_and_steps_out_of_an_episode_are_refused() -> None:
+    """Integers in [0, 5) of any integer type are actions; -1, 5, 1.5, "0", True, a
+    missing or an unknown agent are a ValueError naming the agent and value; a step before
+    reset or after a test run ended is a RuntimeError saying to reset. Fails on
+    `int(actions[a])` (it takes -1 as action 4 through indexing, 1.5 as 1 and "0" as 0,
+    and ignores an unknown agent)."""
+    env = make_env([*NOISE_OFF, "test.max_steps=1"], mode="test")
+    with pytest.raises(RuntimeError, match=r"call reset\(\) first"):
+        env.step({a: 2 for a in env.possible_agents})
+    env.reset(seed=0)
+    ok = {"slow": 0, "fast_1": np.int8(4), "fast_2": np.array(2, dtype=np.uint64)}
+    for agent, bad in (("slow", -1), ("slow", 5), ("fast_1", 1.5), ("fast_2", "0"), ("slow", True)):
+        with pytest.raises(ValueError, match=rf"actions\['{agent}'\]=.* an integer in \[0, 5\)"):
+            env.step(ok | {agent: bad})
+    with pytest.raises(ValueError, match="unknown agent 'fast_3'"):
+        env.step(ok | {"fast_3": 0})
+    with pytest.raises(ValueError, match="no action for 'fast_2'"):
+        env.step({"slow": 0, "fast_1": 1})
+    env.step(ok)  # the one step of test.max_steps=1: the run ends
+    assert env.agents == []
+    with pytest.raises(RuntimeError, match="no live agents"):
+        env.step(ok)
+    env.close()

@@ -101,9 +101,37 @@ class MultiRobotEnv(ParallelEnv):
         acts, collisions = self._move(actions)
         return self._observe(acts, collisions, self.world.images())
 
+    def _actions(self, actions: dict[str, Any]) -> np.ndarray:
+        """The live agents' actions as (N,) int64; a clear error for anything else: a step
+        before `reset` or after the test run ended, a missing or unknown agent, or an action
+        that is not an integer in [0, n) (PettingZoo: one action per live agent)."""
+        if not self.agents:
+            raise RuntimeError(
+                "step() with no live agents: call reset() first (a test run ends at its first "
+                "collision or after test.max_steps steps)"
+            )
+        unknown = [a for a in actions if a not in self.agents]
+        missing = [a for a in self.agents if a not in actions]
+        if unknown or missing:
+            what = f"unknown agent {unknown[0]!r}" if unknown else f"no action for {missing[0]!r}"
+            raise ValueError(f"actions: {what}; the live agents are {', '.join(self.agents)}")
+        n = int(self._act_space.n)
+        out = np.empty(len(self.agents), dtype=np.int64)  # (N,)
+        for i, agent in enumerate(self.agents):
+            value = actions[agent]
+            if isinstance(value, np.ndarray) and value.ndim == 0:
+                value = value[()]
+            integer = isinstance(value, int | np.integer) and not isinstance(value, bool | np.bool_)
+            if not integer or not 0 <= value < n:
+                raise ValueError(
+                    f"actions[{agent!r}]={value!r} is not allowed: an integer in [0, {n})"
+                )
+            out[i] = value
+        return out
+
     def _move(self, actions: dict[str, int]) -> tuple[np.ndarray, list[str | None]]:
         """A step's first half: move, collide, restart (train); no images yet."""
-        acts = np.array([int(actions[a]) for a in self.agents], dtype=np.int64)  # (N,)
+        acts = self._actions(actions)  # (N,) int64
         collisions = self.world.step(acts, self.rng)
         if self.mode == "train":
             for i, c in enumerate(collisions):
