@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 
 .DEFAULT_GOAL := help
-.PHONY: help setup test test-all lint format clean arena smoke reproduce confirm report report-runs archive bench mutate
+.PHONY: help setup test test-all lint format clean arena smoke reproduce selfcheck confirm report report-runs archive bench mutate
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  %-12s %s\n", $$1, $$2}'
@@ -47,6 +47,10 @@ EXPERIMENT ?= paper_world
 reproduce: setup  ## the paper: 10 seeds x {none, curriculum} in its world into runs/ (EXPERIMENT=curriculum: the first world)
 	$(BIN)/mrbench run +experiment=$(EXPERIMENT)
 	$(BIN)/mrbench report runs/$(EXPERIMENT) --out reports/runs
+
+selfcheck: setup  ## about half an hour: 2 seeds x both conditions to step 4,000, compared with results/paper_world
+	$(BIN)/mrbench run +experiment=selfcheck
+	$(BIN)/mrbench compare runs/paper_world results/paper_world --out reports/runs/selfcheck
 
 confirm: setup  ## the confirmatory plan's 20 trials (docs/preregistration.md, seeds 10-19) into runs/confirm/
 	$(BIN)/mrbench run +experiment=confirm_none

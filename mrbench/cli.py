@@ -136,9 +136,27 @@ def compare_stores(
             help="a folder for summary.md (the table, its rules) and Fig. 6 and 9 overlaid"
         ),
     ] = None,
+    pair: Annotated[
+        list[str] | None,
+        typer.Option(
+            help="MINE_CONDITION:REF_CONDITION: compare two conditions of other names, e.g. "
+            "'curriculum=none,train.steps=40000:curriculum=none' (repeatable); by default "
+            "by name, then by curriculum"
+        ),
+    ] = None,
+    steps: Annotated[
+        int | None,
+        typer.Option(
+            min=1,
+            help="compare the first STEPS environment steps, leaving out trials short of "
+            "them; by default the steps every trial of a pair covers",
+        ),
+    ] = None,
 ) -> None:
     """Does MINE agree with REF? One line per measure: agrees, differs or too few seeds to
-    tell; exit code 1 where something differs. Reads the tables only."""
+    tell; exit code 1 where something differs. Reads the tables (and, for (b) in stores
+    without a `passes` column, the traced poses); trials still running are compared on the
+    steps they have."""
     from mrbench.report.compare import (
         DIFFERS,
         CompareError,
@@ -153,8 +171,17 @@ def compare_stores(
             raise fail(f"{side} {path}: no such folder")
     if out is not None and out.exists() and not out.is_dir():
         raise fail(f"--out {out}: a file, not a folder")
+    explicit = {}
+    for item in pair or []:
+        m, colon, r = item.rpartition(":")
+        if not colon or not m or not r or m in explicit:
+            raise fail(
+                f"--pair {item}: MINE_CONDITION:REF_CONDITION, once per MINE condition, "
+                "e.g. --pair 'curriculum=none,train.steps=40000:curriculum=none'"
+            )
+        explicit[m] = r
     try:
-        result = compare(mine, ref)
+        result = compare(mine, ref, explicit, steps)
     except CompareError as err:
         raise fail(str(err)) from None
     for line in terminal(result):

@@ -190,6 +190,7 @@ class RunCfg:
     progress_every: float = MISSING
     record_every: int = MISSING
     peak_every: int = MISSING
+    stop_at: int | None = MISSING
 
 
 SCHEMAS: Final[dict[str, type]] = {
@@ -624,6 +625,13 @@ def _check_run(run: Any, window: int) -> None:
         "run.checkpoint_every",
         every,
         f"a positive multiple of train.window={window}",
+    )
+    stop = run.stop_at
+    _require(
+        stop is None or (isinstance(stop, int) and stop >= 1 and stop % window == 0),
+        "run.stop_at",
+        stop,
+        f"null (run to the end) or a positive multiple of train.window={window}",
     )
     _require(run.record_every >= 0, "run.record_every", run.record_every, ">= 0 (0: no recording)")
     _require(run.peak_every >= 0, "run.peak_every", run.peak_every, ">= 0 (0: no samples)")

@@ -33,6 +33,10 @@ from mrbench.trial import loop as trial_lib
 from mrbench.view.record import Recorder
 
 
+class StopAt(Exception):  # noqa: N818: a planned stop, not an error
+    """`run.stop_at` reached: the trial is checkpointed there, to resume later."""
+
+
 class StoreHook(trial_lib.Hook):
     """Checkpoints, tables, the recording and the peak samples into the trial folder; progress
     on the terminal."""
@@ -75,13 +79,16 @@ class StoreHook(trial_lib.Hook):
                 self.recorder.on_eval(trial.evaluations - 1, trace)
 
     def on_checkpoint(self, trial: trial_lib.Trial) -> None:
-        if trial.env_step % self.cfg.run.checkpoint_every:
+        stop = trial.env_step == self.cfg.run.stop_at
+        if trial.env_step % self.cfg.run.checkpoint_every and not stop:
             return
         if self.recorder is not None:
             self.recorder.close()  # the part up to here is on disk before the checkpoint is
         self.folder.save_checkpoint(trial.state_dict(), trial.env_step)
         self.folder.write_tables(trial.train_rows, trial.eval_rows)
         self.folder.write_meta(steps_done=trial.env_step, **self.peaks())
+        if stop:
+            raise StopAt(trial.env_step)
         if self.recorder is not None:
             self.recorder.start(trial.env_step)
 
@@ -126,6 +133,9 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
                 folder.clear()
             if folder.meta().get("status") == "complete":
                 return _summary(folder, result | {"status": "skipped"})
+            stop = cfg.run.stop_at
+            if stop is not None and folder.resume_step() >= stop:
+                return result | {"status": "skipped", "error": f"at step {stop:,} (run.stop_at)"}
             folder.write_config(cfg, overrides)
             state = folder.load_checkpoint(warn=_warn)
             total = trial_lib.total_steps(cfg)
@@ -139,7 +149,7 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
                 )
                 progress = Progress(
                     name,
-                    total,
+                    total if stop is None else min(total, stop),
                     float(cfg.run.progress_every),
                     (state or {}).get("env_step", 0),
                     trial_lib.update_schedule(cfg),
@@ -159,6 +169,14 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
                 signums = (signal.SIGTERM, signal.SIGINT) if main_thread else ()
                 previous = handle(signums, hook.interrupt)
                 outcome = trial_lib.run(cfg, hook, resume=state)
+            except StopAt as stopped:
+                folder.write_meta(status="stopped", ended=now())
+                return result | {
+                    "status": "stopped",
+                    "error": f"at step {stopped.args[0]:,} (run.stop_at); run it again "
+                    "without run.stop_at to go on",
+                    "wall_s": time.monotonic() - started,
+                }
             except Exception as err:
                 error = f"{type(err).__name__}: {err}".splitlines()[0]
                 folder.write_meta(

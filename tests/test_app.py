@@ -38,6 +38,7 @@ def test_every_experiment_composes_for_each_of_its_jobs(experiment: str) -> None
         "budget": (10, {"none"}, "paper_world"),  # beside the paper's conditions
         "confirm_none": (10, {"none"}, "confirm"),  # the plan's seeds 10-19
         "confirm_curriculum": (10, {"slow_first"}, "confirm"),
+        "selfcheck": (4, paper, "paper_world"),  # the first steps of the paper's trials
     }.get(experiment, (4, paper, experiment))
     conditions, folders = set(), set()
     for job in jobs:
@@ -433,3 +434,37 @@ def test_a_users_own_option_file_runs_from_config_dir_or_searchpath(tmp_path: Pa
     # without the folder the option is unknown, and says which are known
     done = mrbench(tmp_path, *TINY, "curriculum=my_own")
     assert done.returncode == 2 and "unknown option 'my_own'" in done.stderr
+
+
+def test_a_trial_stopped_at_a_step_resumes_to_the_uninterrupted_trial(tmp_path: Path) -> None:
+    """`run.stop_at` (the self-check's stop): a checkpoint at that step even between
+    `run.checkpoint_every`, status `stopped`, a second run with it trains nothing, and a run
+    without it ends as the uninterrupted trial. Fails if the stop skips its checkpoint (the
+    resume would start at step 0 and the tables still match, so the step is asserted), or
+    if a second run trains on."""
+    from mrbench.config import ConfigError
+    from mrbench.job import execute
+
+    def run(where: str, *more: str) -> tuple[dict, Path]:
+        cfg = compose([*TINY, "run.checkpoint_every=30", f"run.dir={tmp_path / where}", *more])
+        result = execute(cfg, [])
+        return result, Path(result["trial"])
+
+    whole, reference = run("whole")
+    assert whole["status"] == "complete", whole
+    first, folder = run("stopped", "run.stop_at=20")
+    assert first["status"] == "stopped" and "run.stop_at" in first["error"], first
+    meta = TrialFolder(folder).meta()
+    assert (meta["status"], meta["steps_done"], TrialFolder(folder).resume_step()) == (
+        "stopped",
+        20,
+        20,
+    )
+    stopped = csvs(folder)
+    assert run("stopped", "run.stop_at=20")[0]["status"] == "skipped"
+    assert csvs(folder) == stopped
+    on, _ = run("stopped")
+    assert on["status"] == "complete", on
+    assert csvs(folder) == csvs(reference)
+    with pytest.raises(ConfigError, match=r"run\.stop_at=15 is not allowed: .*train\.window=10"):
+        compose([*TINY, "run.stop_at=15"])

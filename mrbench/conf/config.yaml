@@ -41,6 +41,7 @@ run:
   progress_every: 10.0    # seconds between progress lines on stderr (0: none)
   record_every: 10        # recording.rrd: every n-th training step (0: no recording)
   peak_every: 1000        # steps between samples of the matmul peak, ≈ 0.1 s each (meta.json; 0: none)
+  stop_at: null           # environment step at which to checkpoint and stop, to resume later (null: the end)
 
 hydra:
   job:

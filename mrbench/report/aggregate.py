@@ -17,6 +17,8 @@ import yaml
 from mrbench.report.settings import settings
 from mrbench.store.runs import RETEST_DIR, config_diff, upgrade
 
+_LOADER: Final = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml where built: 10× faster
+
 
 class ReportError(ValueError):
     """The folders given hold nothing a report can be made of."""
@@ -90,7 +92,7 @@ def _read_trial(meta_path: Path) -> TrialData | str:
         return "not a trial folder (expected …/<experiment>/<condition>/seed=<k>/)"
     try:
         meta = json.loads(meta_path.read_text())
-        config = upgrade(yaml.safe_load((folder / "config.yaml").read_text()))
+        config = upgrade(yaml.load((folder / "config.yaml").read_text(), Loader=_LOADER))
         train = pd.read_csv(folder / "train.csv")
         evals = pd.read_csv(folder / "eval.csv")
         retests = {p.stem: pd.read_csv(p) for p in sorted((folder / RETEST_DIR).glob("*.csv"))}
@@ -160,8 +162,10 @@ def _without_seed(config: dict[str, Any]) -> str:
     return json.dumps({k: v for k, v in config.items() if k != "seed"}, sort_keys=True)
 
 
-def load(paths: list[Path]) -> dict[str, Experiment]:
-    """Every trial under `paths`, grouped; a `ReportError` if there is none."""
+def load(paths: list[Path], partial: bool = False) -> dict[str, Experiment]:
+    """Every trial under `paths`, grouped; a `ReportError` if there is none. With
+    `partial`, trials still running or stopped are pooled too, with the tables they have
+    written so far (`mrbench compare` cuts every trial to the steps all of them cover)."""
     metas: list[Path] = []
     for path in paths:
         if not path.is_dir():
@@ -183,7 +187,7 @@ def load(paths: list[Path]) -> dict[str, Experiment]:
             exp.excluded.append((str(folder), data))
             continue
         status = data.meta.get("status")
-        if status != "complete":
+        if status != "complete" and not (partial and len(data.train) and len(data.evals)):
             done, total = data.meta.get("steps_done", 0), data.meta.get("steps_total", "?")
             why = (
                 f"{status} at step {done:,} of {total:,}" if isinstance(total, int) else str(status)
@@ -210,5 +214,6 @@ def load(paths: list[Path]) -> dict[str, Experiment]:
         cond.trials.append(data)
     if not any(exp.conditions for exp in experiments.values()):
         lines = "; ".join(f"{t}: {why}" for e in experiments.values() for t, why in e.excluded)
-        raise ReportError(f"no complete trial to report on ({lines})")
+        what = "trial with tables" if partial else "complete trial"
+        raise ReportError(f"no {what} to report on ({lines})")
     return experiments

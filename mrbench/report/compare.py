@@ -9,6 +9,8 @@ commit, their tables are compared row by row as well.
 
 from __future__ import annotations
 
+import dataclasses
+import itertools
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,6 +23,9 @@ from scipy import stats
 from mrbench.report import confirm
 from mrbench.report.aggregate import Condition, Experiment, ReportError, TrialData, load
 from mrbench.report.collisions import three_robot
+from mrbench.report.passes import last_traced
+from mrbench.report.settings import settings
+from mrbench.report.stages import ended_by
 from mrbench.report.stats import detectable_difference, mean_band
 from mrbench.store.runs import config_diff
 
@@ -60,10 +65,13 @@ def _thirds(column: str, third: int) -> Callable[[TrialData], float]:
     return measure
 
 
-def _passes(trial: TrialData) -> float:
-    if "_passes" not in trial.__dict__:  # a recount from traced poses takes a second
-        trial.__dict__["_passes"] = confirm.trial_passes(trial, confirm.ALL)[0]
-    return trial.__dict__["_passes"]
+def _late_passes(trial: TrialData) -> float:
+    return confirm.late_passes(trial, confirm.ALL)[0]
+
+
+def _traced_passes(trial: TrialData) -> float:
+    found = last_traced(trial)
+    return float(np.mean(found[1])) if found else float("nan")
 
 
 def _area(trial: TrialData) -> float:
@@ -74,16 +82,50 @@ def _final(trial: TrialData) -> float:
     return confirm.final_score(trial, confirm.ALL)
 
 
-MEASURES: Final[dict[str, Callable[[TrialData], float]]] = {
+Measure = Callable[[TrialData], float]
+PASSES: Final = {
+    "late": "(b) confirmed passes per late test run",
+    "traced": "(b) confirmed passes per test run of the last traced evaluation",
+}
+MEASURES: Final[dict[str, Measure]] = {
     **{
         f"(a) {what} per window, {name} third": _thirds(column, i)
         for what, column in (("walls", "wall"), ("contacts", "contacts"))
         for i, name in enumerate(("first", "middle", "last"))
     },
-    "(b) confirmed passes per late test run": _passes,
+    PASSES["late"]: _late_passes,
     "(c) mean test-run steps over the three-robot evaluations": _area,
     "(c) final score": _final,
 }
+
+
+def stage_values(trial: TrialData) -> dict[str, float]:
+    """The stage table's values for one trial (`report/stages.py`): per stage, the mean
+    test-run steps, the share of test runs each robot present ended by a wall or, with
+    another robot present, a robot, and the share that lasted to the end (computed once
+    per trial)."""
+    values = trial.__dict__.get("_stage_values")
+    if values is None:
+        values = {}
+        ended = trial.evals["ended_by"].fillna("").astype(str)
+        for stage, ev in trial.evals.groupby("stage", sort=False):
+            present = sorted({a for p in ev["present"].astype(str) for a in p.split(",")})
+            values[f"stage {stage}: mean test-run steps"] = float(ev["steps"].mean())
+            kinds = ("wall", "robot") if len(present) > 1 else ("wall",)
+            for robot, kind in itertools.product(present, kinds):
+                hit = ended_by(ev, robot) & (ev["end"] == kind)
+                values[f"stage {stage}: {robot} ended by {kind} %"] = float(100 * hit.mean())
+            values[f"stage {stage}: lasted %"] = float(100 * (ended[ev.index] == "").mean())
+        trial.__dict__["_stage_values"] = values
+    return values
+
+
+def _stage_measures(cond: Condition) -> dict[str, Measure]:
+    """The stage table's measures, named from the condition's first trial."""
+    return {
+        name: (lambda t, name=name: stage_values(t).get(name, float("nan")))
+        for name in stage_values(cond.trials[0])
+    }
 
 
 def _difference(x: np.ndarray, y: np.ndarray, level: float) -> confirm.Interval:
@@ -127,9 +169,23 @@ def word(diff: confirm.Interval, close: tuple[float, float], p: float, margin: f
     return TOO_FEW
 
 
+def measures(mine: Condition, ref: Condition) -> dict[str, Measure]:
+    """What is compared for a pair of conditions: (b) from eval.csv's `passes` where every
+    trial of both has them, else both counted again from their last traced evaluation."""
+    out = dict(MEASURES)
+    if not all("passes" in t.evals for t in [*mine.trials, *ref.trials]):
+        out = {
+            (PASSES["traced"] if k == PASSES["late"] else k): (
+                _traced_passes if k == PASSES["late"] else v
+            )
+            for k, v in out.items()
+        }
+    return out | _stage_measures(ref)
+
+
 def compare_condition(name: str, mine: Condition, ref: Condition) -> list[Row]:
     rows = []
-    for measure, of in MEASURES.items():
+    for measure, of in measures(mine, ref).items():
         x = np.array([of(t) for t in mine.trials], dtype=np.float64)
         y = np.array([of(t) for t in ref.trials], dtype=np.float64)
         x, y = x[~np.isnan(x)], y[~np.isnan(y)]
@@ -179,11 +235,15 @@ def exact(mine: TrialData, ref: TrialData) -> str:
         "torch"
     ):
         why.append("another torch build")
-    commits = [(t.meta.get("git") or {}).get("commit") for t in (mine, ref)]
-    if commits[0] != commits[1] or None in commits:
-        why.append("another or unknown commit")
     if why:
         return f"cannot be identical: {', '.join(why)}"
+    commits = [(t.meta.get("git") or {}).get("commit") for t in (mine, ref)]
+    other = (
+        ""
+        if commits[0] == commits[1] and None not in commits
+        else f" (commits {str(commits[0])[:7]} and {str(commits[1])[:7]}: where the learning "
+        "code changed between them, a difference is expected)"
+    )
     for table in ("train", "evals"):
         a, b = getattr(mine, table), getattr(ref, table)
         steps = min(int(a["env_step"].max()), int(b["env_step"].max()))
@@ -198,26 +258,37 @@ def exact(mine: TrialData, ref: TrialData) -> str:
             c = columns[j]
             return (
                 f"{table}: first difference at row {i}, column `{c}` "
-                f"({a.at[i, c]!r} vs {b.at[i, c]!r})"
+                f"({a.at[i, c]!r} vs {b.at[i, c]!r}){other}"
             )
     steps = min(int(mine.train["env_step"].max()), int(ref.train["env_step"].max()))
-    return f"identical for the first {steps:,} steps"
+    return f"identical for the first {steps:,} steps{other}"
+
+
+@dataclass(frozen=True)
+class Pair:
+    """A condition of MINE compared with one of REF, both cut to the steps both cover."""
+
+    name: str  # REF's condition name (MINE's beside it where they differ)
+    mine: Condition
+    ref: Condition
+    steps: int  # environment steps compared
 
 
 @dataclass(frozen=True)
 class Comparison:
     mine: Experiment
     ref: Experiment
-    shared: list[str]  # condition names in both
+    pairs: list[Pair]
     rows: list[Row]
     warnings: list[str]
+    notes: list[str]  # how conditions were paired, which steps and trials were compared
     exact: list[tuple[str, str]]  # (trial, result)
     verdicts: list[tuple[str, str, str]]  # (claim, mine, ref)
 
 
 def _experiment(path: Path, side: str) -> Experiment:
     try:
-        found = load([path])
+        found = load([path], partial=True)
     except ReportError as err:
         raise CompareError(f"{side} {path}: {err}") from None
     if len(found) != 1:
@@ -228,37 +299,153 @@ def _experiment(path: Path, side: str) -> Experiment:
     return next(iter(found.values()))
 
 
-def compare(mine_path: Path, ref_path: Path) -> Comparison:
+def covered(trial: TrialData) -> int:
+    """The environment steps a trial's tables reach (all of them once complete)."""
+    return int(trial.train["env_step"].max()) if len(trial.train) else 0
+
+
+def upto(trial: TrialData, steps: int) -> TrialData:
+    """The trial's first `steps` environment steps: training windows up to it and the
+    evaluations up to it that hold every test run (a running trial's last may not).
+    A trial's first steps do not depend on how long it runs (tests/test_trial.py)."""
+    runs = int(trial.config["train"]["eval_runs"])
+    evals = trial.evals[trial.evals["env_step"] <= steps]
+    evals = evals[evals.groupby("eval")["eval"].transform("size") == runs]
+    if covered(trial) <= steps and len(evals) == len(trial.evals):
+        return trial
+    cut = dataclasses.replace(
+        trial,
+        train=trial.train[trial.train["env_step"] <= steps].reset_index(drop=True),
+        evals=evals.reset_index(drop=True),
+        means=None,
+    )
+    cut.__dict__["_traced_passes"] = trial.__dict__.setdefault("_traced_passes", {})
+    return cut
+
+
+def _partial(trial: TrialData) -> bool:
+    return trial.meta.get("status") != "complete"
+
+
+def _cut(cond: Condition, steps: int) -> Condition:
+    kept = [upto(t, steps) for t in cond.trials if covered(t) >= steps]
+    return Condition(cond.name, kept)
+
+
+def _coverage_note(side: str, cond: Condition, steps: int) -> str | None:
+    """Which of a side's trials were cut or left out, or None where all ran to `steps`."""
+    short = [f"seed {t.seed} ({covered(t):,})" for t in cond.trials if covered(t) < steps]
+    cut = [f"seed {t.seed}" for t in cond.trials if covered(t) > steps]
+    partial = [f"seed {t.seed}" for t in cond.trials if _partial(t) and covered(t) >= steps]
+    parts = []
+    if partial:
+        parts.append(f"still running or stopped: {', '.join(partial)}")
+    if cut:
+        parts.append(f"cut to {steps:,} steps: {', '.join(cut)}")
+    if short:
+        parts.append(f"left out, short of {steps:,} steps: {', '.join(short)}")
+    return f"{side} `{cond.name}`: {'; '.join(parts)}" if parts else None
+
+
+def pair_conditions(
+    mine: Experiment, ref: Experiment, explicit: dict[str, str]
+) -> tuple[list[tuple[str, str]], list[str]]:
+    """(MINE name, REF name) pairs and how they were found: as `--pair MINE=REF` says, then
+    by name, then a REF condition with no namesake by its curriculum, where each side has
+    exactly one unpaired condition of it (`curriculum=none,train.steps=40000` reads as
+    `curriculum=none`)."""
+    for m, r in explicit.items():
+        if m not in mine.conditions or r not in ref.conditions:
+            raise CompareError(
+                f"--pair {m}:{r}: MINE has {', '.join(mine.conditions)}; "
+                f"REF has {', '.join(ref.conditions)}"
+            )
+    pairs = list(explicit.items())
+    notes = [f"MINE `{m}` compared with REF `{r}` (--pair)" for m, r in pairs]
+    for name in ref.conditions:
+        if name in mine.conditions and name not in dict(pairs) and name not in explicit.values():
+            pairs.append((name, name))
+    left_mine = [c for c in mine.conditions.values() if c.name not in dict(pairs)]
+    left_ref = [c for c in ref.conditions.values() if c.name not in {r for _, r in pairs}]
+    for r in left_ref:
+        same = [c for c in left_mine if c.curriculum == r.curriculum]
+        others = [c for c in left_ref if c.curriculum == r.curriculum]
+        if len(same) == 1 and len(others) == 1:
+            pairs.append((same[0].name, r.name))
+            notes.append(
+                f"MINE `{same[0].name}` compared with REF `{r.name}`: the only condition "
+                f"of curriculum {r.curriculum} on each side (`--pair` to choose)"
+            )
+    return pairs, notes
+
+
+def compare(
+    mine_path: Path,
+    ref_path: Path,
+    explicit: dict[str, str] | None = None,
+    steps: int | None = None,
+) -> Comparison:
+    """MINE against REF, condition by condition, on the environment steps both cover
+    (`steps`, if given: trials short of it are left out)."""
     mine, ref = _experiment(mine_path, "MINE"), _experiment(ref_path, "REF")
-    shared = [n for n in ref.conditions if n in mine.conditions]
-    if not shared:
+    named, notes = pair_conditions(mine, ref, explicit or {})
+    if not named:
         raise CompareError(
             f"MINE {mine_path} and REF {ref_path} share no condition (MINE: "
-            f"{', '.join(mine.conditions)}; REF: {', '.join(ref.conditions)})"
+            f"{', '.join(mine.conditions)}; REF: {', '.join(ref.conditions)}); "
+            "pair two with --pair MINE_CONDITION:REF_CONDITION"
         )
-    rows, warnings, exacts = [], [], []
-    for name in shared:
-        a, b = mine.conditions[name], ref.conditions[name]
+    if not any(ref.is_paper(ref.conditions[r]) for _, r in named):
+        raise CompareError(
+            f"REF {ref_path}: no condition of the paper's curricula "
+            f"({', '.join(settings().paper_conditions)}) among {', '.join(r for _, r in named)}"
+        )
+    pairs, rows, warnings, exacts = [], [], [], []
+    for m, r in named:
+        a, b = mine.conditions[m], ref.conditions[r]
         refused, warned = _differences(a, b)
         if refused:
             raise CompareError(
-                f"condition {name}: MINE and REF differ in {', '.join(refused[:6])}: another "
+                f"condition {r}: MINE and REF differ in {', '.join(refused[:6])}: another "
                 "world or curriculum under the same name, not a reproduction"
             )
         if warned:
-            warnings.append(f"{name}: configs differ in {', '.join(warned[:10])}")
-        rows += compare_condition(name, a, b)
+            warnings.append(f"{r}: configs differ in {', '.join(warned[:10])}")
+        both = [*a.trials, *b.trials]
+        upto_steps = steps if steps is not None else min(covered(t) for t in both)
+        for side, cond in (("MINE", a), ("REF", b)):
+            note = _coverage_note(side, cond, upto_steps)
+            if note:
+                notes.append(note)
+        ca, cb = _cut(a, upto_steps), _cut(b, upto_steps)
+        if not ca.trials or not cb.trials:
+            raise CompareError(
+                f"condition {r}: no trial of {'MINE' if not ca.trials else 'REF'} reaches "
+                f"{upto_steps:,} environment steps (--steps)"
+            )
+        if any(covered(t) != upto_steps for t in both):
+            notes.append(f"`{r}` compared over its first {upto_steps:,} environment steps")
+        name = r if m == r else f"{r} (MINE: {m})"
+        pairs.append(Pair(name, ca, cb, upto_steps))
+        rows += compare_condition(name, ca, cb)
         by_seed = {t.seed: t for t in b.trials}
         exacts += [(t.name, exact(t, by_seed[t.seed])) for t in a.trials if t.seed in by_seed]
     verdicts = []
-    for side in (mine, ref):
-        analysis = confirm.analyse(side, confirmatory=False)
+    for side, exp in (("MINE", mine), ("REF", ref)):
+        running = [t for t in exp.trials if _partial(t)]
+        if running:
+            notes.append(
+                f"the plan's tests are read on complete stores only: {side} has "
+                f"{len(running)} trials still running or stopped"
+            )
+            continue
+        analysis = confirm.analyse(exp, confirmatory=False)
         if analysis is not None:
             verdicts.append(confirm.claim_verdicts(analysis))
     claims = (
         [(k, verdicts[0][k], verdicts[1][k]) for k in verdicts[0]] if len(verdicts) == 2 else []
     )
-    return Comparison(mine, ref, shared, rows, warnings, exacts, claims)
+    return Comparison(mine, ref, pairs, rows, warnings, notes, exacts, claims)
 
 
 def _fmt(x: float) -> str:
@@ -279,6 +466,7 @@ def markdown(result: Comparison, mine: Path, ref: Path) -> list[str]:
         "",
     ]
     lines += [f"- warning: {w}" for w in result.warnings]
+    lines += [f"- {n}" for n in result.notes]
     lines += [
         "",
         "| condition | measure | MINE | REF | MINE − REF | p | margin | detectable | word |",
@@ -302,6 +490,7 @@ def markdown(result: Comparison, mine: Path, ref: Path) -> list[str]:
 
 def terminal(result: Comparison) -> list[str]:
     out = [f"warning: {w}" for w in result.warnings]
+    out += [f"note: {n}" for n in result.notes]
     out += [f"{r.word:>22}  {r.condition}: {r.measure}" for r in result.rows]
     same = sum(why.startswith("identical") for _, why in result.exact)
     if result.exact:
@@ -334,10 +523,10 @@ def overlays(result: Comparison, out: Path) -> list[Path]:
 
     written = []
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.2), sharey=True, constrained_layout=True)
-    for k, name in enumerate(result.shared):
-        colour = f"C{k}"
-        ref = eval_band(result.ref.conditions[name], "steps", solo=False)
-        mine = eval_band(result.mine.conditions[name], "steps", solo=False)
+    for k, pair in enumerate(result.pairs):
+        colour, name = f"C{k}", pair.name
+        ref = eval_band(pair.ref, "steps", solo=False)
+        mine = eval_band(pair.mine, "steps", solo=False)
         for ax, axis in zip(axes, ("multi_step", "env_step"), strict=True):
             ax.fill_between(
                 ref[axis],
@@ -356,13 +545,13 @@ def overlays(result: Comparison, out: Path) -> list[Path]:
     fig.suptitle("Fig. 9: MINE's mean over seeds (lines) over REF's bands")
     written += save(fig, out, "fig9_compare", svg=False)
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.2), constrained_layout=True)
-    for k, name in enumerate(result.shared):
-        colour = f"C{k}"
+    for k, pair in enumerate(result.pairs):
+        colour, name = f"C{k}", pair.name
         for ax, column, what in zip(
             axes, ("wall", "contacts"), ("walls", "robot contacts"), strict=True
         ):
-            ref = _train_band(result.ref.conditions[name], column)
-            mine = _train_band(result.mine.conditions[name], column)
+            ref = _train_band(pair.ref, column)
+            mine = _train_band(pair.mine, column)
             ax.fill_between(
                 ref.index, ref["low"], ref["high"], color=colour, alpha=0.2, label=f"REF {name}"
             )

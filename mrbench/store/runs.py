@@ -504,7 +504,7 @@ def list_trials(runs_dir: Path) -> list[tuple[str, str, str, str, str]]:
         status = str(meta.get("status", "?"))
         if status == "running" and not folder.live():
             status = "interrupted"  # killed: no process holds its lock
-        if status == "interrupted":
+        if status in ("interrupted", "stopped"):
             status += f" (resumes at step {folder.resume_step():,})"
         last = "-"
         with contextlib.suppress(FileNotFoundError, KeyError, ValueError):
