@@ -4,6 +4,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from omegaconf import OmegaConf
@@ -155,3 +157,33 @@ def test_a_head_on_crossing_is_no_pass() -> None:
     fast = np.stack([np.linspace(-0.3, 0.3, 40), np.full(40, top)], axis=1)
     slow = np.stack([np.linspace(0.3, -0.3, 40), np.full(40, top)], axis=1)
     assert _drive(fast, slow).total == 0
+
+
+def _archived(seeds: range) -> list:
+    from mrbench.report.aggregate import load
+
+    root = Path(__file__).resolve().parent.parent / "results" / "paper_world"
+    if not root.is_dir():
+        pytest.skip("nothing archived")
+    return [t for t in load([root])["paper_world"].trials if t.seed in seeds]
+
+
+def _same_counts(trials: list) -> None:
+    from mrbench.report import passes, recount
+
+    for trial in trials:
+        for before in (None, 20_000):
+            assert recount.last_traced(trial, before) == passes.last_traced(trial, before)
+
+
+def test_compares_fast_recount_is_the_plans_recount() -> None:
+    """`report/recount.py` (mrbench compare) counts what the plan's `report/passes.py`
+    counts, run by run, on archived trials of both conditions; fails if its ray positions
+    for a whole run are not the per-step ones, or its cache answers for another
+    evaluation."""
+    _same_counts(_archived(range(1)))
+
+
+@pytest.mark.slow
+def test_compares_fast_recount_is_the_plans_recount_on_every_archived_trial() -> None:
+    _same_counts(_archived(range(10)))

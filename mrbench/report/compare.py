@@ -23,7 +23,7 @@ from scipy import stats
 from mrbench.report import confirm
 from mrbench.report.aggregate import Condition, Experiment, ReportError, TrialData, load
 from mrbench.report.collisions import three_robot
-from mrbench.report.passes import last_traced
+from mrbench.report.recount import last_traced
 from mrbench.report.settings import settings
 from mrbench.report.stages import ended_by
 from mrbench.report.stats import detectable_difference, mean_band
@@ -60,7 +60,10 @@ class Row:
 
 def _thirds(column: str, third: int) -> Callable[[TrialData], float]:
     def measure(trial: TrialData) -> float:
-        return float(confirm.thirds(three_robot(trial)[column])[third])
+        series = three_robot(trial)[column]
+        if len(series) < 3:  # not yet three windows with every robot (a curriculum's stage 1)
+            return float("nan")
+        return float(confirm.thirds(series)[third])
 
     return measure
 
@@ -183,13 +186,18 @@ def measures(mine: Condition, ref: Condition) -> dict[str, Measure]:
     return out | _stage_measures(ref)
 
 
-def compare_condition(name: str, mine: Condition, ref: Condition) -> list[Row]:
-    rows = []
+def compare_condition(name: str, mine: Condition, ref: Condition) -> tuple[list[Row], list[str]]:
+    """One row per measure both sides have; and the measures left out because every seed
+    of both sides has the same value (nothing to compare: no passes yet, say)."""
+    rows, constant = [], []
     for measure, of in measures(mine, ref).items():
         x = np.array([of(t) for t in mine.trials], dtype=np.float64)
         y = np.array([of(t) for t in ref.trials], dtype=np.float64)
         x, y = x[~np.isnan(x)], y[~np.isnan(y)]
         if len(y) == 0 or len(x) == 0:
+            continue
+        if np.all(x == y[0]) and np.all(y == y[0]):
+            constant.append(f"{measure} ({y[0]:g})")
             continue
         diff = _difference(x, y, confirm.plan().level)
         close = welch(x, y, EQUIVALENCE)
@@ -208,7 +216,7 @@ def compare_condition(name: str, mine: Condition, ref: Condition) -> list[Row]:
                 word(diff, close, p, margin),
             )
         )
-    return rows
+    return rows, constant
 
 
 def _differences(mine: Condition, ref: Condition) -> tuple[list[str], list[str]]:
@@ -427,7 +435,12 @@ def compare(
             notes.append(f"`{r}` compared over its first {upto_steps:,} environment steps")
         name = r if m == r else f"{r} (MINE: {m})"
         pairs.append(Pair(name, ca, cb, upto_steps))
-        rows += compare_condition(name, ca, cb)
+        found, constant = compare_condition(name, ca, cb)
+        rows += found
+        if constant:
+            notes.append(
+                f"`{name}`: the same on every seed of both, not compared: " + ", ".join(constant)
+            )
         by_seed = {t.seed: t for t in b.trials}
         exacts += [(t.name, exact(t, by_seed[t.seed])) for t in a.trials if t.seed in by_seed]
     verdicts = []
@@ -494,7 +507,11 @@ def terminal(result: Comparison) -> list[str]:
     out += [f"{r.word:>22}  {r.condition}: {r.measure}" for r in result.rows]
     same = sum(why.startswith("identical") for _, why in result.exact)
     if result.exact:
-        out.append(f"{same} of {len(result.exact)} shared trials identical row by row")
+        why = sorted({w for _, w in result.exact if w.startswith("cannot")})
+        out.append(
+            f"{same} of {len(result.exact)} shared trials identical row by row"
+            + (f" ({'; '.join(why)})" if why else "")
+        )
     return out
 
 
@@ -525,18 +542,24 @@ def overlays(result: Comparison, out: Path) -> list[Path]:
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.2), sharey=True, constrained_layout=True)
     for k, pair in enumerate(result.pairs):
         colour, name = f"C{k}", pair.name
-        ref = eval_band(pair.ref, "steps", solo=False)
-        mine = eval_band(pair.mine, "steps", solo=False)
-        for ax, axis in zip(axes, ("multi_step", "env_step"), strict=True):
-            ax.fill_between(
-                ref[axis],
-                ref["steps_low"],
-                ref["steps_high"],
-                color=colour,
-                alpha=0.2,
-                label=f"REF {name} (95 % band)",
-            )
-            ax.plot(mine[axis], mine["steps_mean"], "-", color=colour, label=f"MINE {name}")
+        for solo, style in ((False, "-"), (True, "--")):  # solo: the curriculum's stage 1
+            ref = eval_band(pair.ref, "steps", solo=solo)
+            mine = eval_band(pair.mine, "steps", solo=solo)
+            if ref.empty or mine.empty:
+                continue
+            what = f"{name}, slow robot alone" if solo else name
+            for ax, axis in zip(axes, ("multi_step", "env_step"), strict=True):
+                if solo and axis == "multi_step":
+                    continue  # no three-robot steps yet
+                ax.fill_between(
+                    ref[axis],
+                    ref["steps_low"],
+                    ref["steps_high"],
+                    color=colour,
+                    alpha=0.12 if solo else 0.2,
+                    label=f"REF {what} (95 % band)",
+                )
+                ax.plot(mine[axis], mine["steps_mean"], style, color=colour, label=f"MINE {what}")
     axes[0].set(xlabel="training steps with all robots", ylabel="mean test-run steps")
     axes[1].set(xlabel="all environment steps")
     for ax in axes:
@@ -552,6 +575,8 @@ def overlays(result: Comparison, out: Path) -> list[Path]:
         ):
             ref = _train_band(pair.ref, column)
             mine = _train_band(pair.mine, column)
+            if ref.empty or mine.empty:
+                continue
             ax.fill_between(
                 ref.index, ref["low"], ref["high"], color=colour, alpha=0.2, label=f"REF {name}"
             )
