@@ -40,7 +40,7 @@ format: setup  ## ruff format and autofix
 arena: setup  ## draw the default world to reports/arena.png
 	$(BIN)/mrbench arena --out reports/arena.png
 
-smoke: setup  ## the smoke experiment: the whole pipeline at toy size (about a minute)
+smoke: setup  ## train the smoke experiment's 4 toy-size trials into runs/smoke (about a minute; report them with mrbench report runs/smoke)
 	$(BIN)/mrbench run +experiment=smoke
 
 EXPERIMENT ?= paper_world
@@ -48,7 +48,7 @@ reproduce: setup  ## the paper: 10 seeds x {none, curriculum} in its world into 
 	$(BIN)/mrbench run +experiment=$(EXPERIMENT)
 	$(BIN)/mrbench report runs/$(EXPERIMENT) --out reports/runs
 
-selfcheck: setup  ## about half an hour: 2 seeds x both conditions to step 4,000, compared with results/paper_world
+selfcheck: setup  ## about 20 minutes on 2 cores: 2 seeds x both conditions to step 4,000, compared with results/paper_world
 	$(BIN)/mrbench run +experiment=selfcheck
 	$(BIN)/mrbench compare runs/paper_world results/paper_world --out reports/runs/selfcheck
 

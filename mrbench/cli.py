@@ -223,21 +223,32 @@ def retest(
     evals: Annotated[int, typer.Option(help="evaluations (of train.eval_runs test runs)")] = 10,
 ) -> None:
     """Test each complete trial's final networks again under OVERRIDES, into retest/."""
+    from mrbench.trial.retest import NetworksError, retest_config, trained_trials, write_retest
     from mrbench.trial.retest import retest as run_retest
-    from mrbench.trial.retest import retest_config, trained_trials, write_retest
 
     overrides = overrides or []
+    failed = []
     try:
-        folders = trained_trials(runs_dir)
+        folders, without = trained_trials(runs_dir)
         for folder in folders:  # every refusal of an override before any file is written
             retest_config(folder, overrides)
+        for folder in without:
+            typer.echo(f"mrbench: skipped {folder}: no checkpoints/final.pt", err=True)
         for folder in folders:
-            table = run_retest(folder, overrides, evals)
+            try:
+                table = run_retest(folder, overrides, evals)
+            except NetworksError as err:  # the others are retested all the same
+                typer.echo(f"mrbench: error: {err}", err=True)
+                failed.append(folder)
+                continue
             path = write_retest(folder, overrides, table)
             mean = table["steps"].mean()
             typer.echo(f"{path}: {len(table)} test runs, mean {mean:.1f} steps")
     except ConfigError as err:
         raise fail(str(err)) from None
+    if failed:
+        typer.echo(f"mrbench: {len(failed)} of {len(folders)} trials not retested", err=True)
+        raise typer.Exit(1)
 
 
 def _interrupted(signum: int, frame: object) -> None:
@@ -258,7 +269,9 @@ def view(
     host: Annotated[
         str, typer.Option(help="--web: the address to listen on (0.0.0.0: the network too)")
     ] = "127.0.0.1",
-    port: Annotated[int, typer.Option(help="--web: the recording's (gRPC) port")] = 9876,
+    port: Annotated[
+        int, typer.Option(help="the viewer's gRPC port (a viewer already on it shows the trial)")
+    ] = 9876,
     web_port: Annotated[int, typer.Option(help="--web: the web viewer's (HTTP) port")] = 9090,
 ) -> None:
     """Open a trial's recording in the rerun viewer, laid out for it (analytics off)."""
@@ -307,10 +320,25 @@ def view(
             return
         disable_analytics()
         if not web:
-            code = subprocess.run([rerun_command(), str(recording), str(layout)]).returncode
+            if sys.platform == "linux" and not (
+                os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+            ):
+                raise fail(
+                    "no display (DISPLAY and WAYLAND_DISPLAY are unset): add --web to serve "
+                    "the viewer to a browser, or --save FILE.rrd to open it elsewhere"
+                )
+            # loopback only: rerun's own default is every interface
+            native = [rerun_command(), "--bind", "127.0.0.1", "--port", str(port)]
+            code = subprocess.run([*native, str(recording), str(layout)]).returncode
             if code:
                 raise typer.Exit(code)
             return
+        for name, value in (("--port", port), ("--web-port", web_port)):
+            if not _free(host, value):
+                raise fail(
+                    f"{name}={value}: the address {host}:{value} is in use (another viewer?); "
+                    f"choose another with {name}"
+                )
         command = [rerun_command(), "--web-viewer", "--bind", host, "--port", str(port)]
         command += ["--web-viewer-port", str(web_port), str(recording), str(layout)]
         shown = "localhost" if host in ("127.0.0.1", "0.0.0.0", "::") else host
@@ -336,8 +364,23 @@ def view(
             raise fail(f"the rerun viewer stopped (exit {code}): {tail[0]}")
 
 
+def _free(host: str, port: int) -> bool:
+    """Whether a TCP server could listen on host:port now."""
+    import socket
+
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    with socket.socket(family, socket.SOCK_STREAM) as probe:
+        try:
+            probe.bind((host, port))
+        except OSError:
+            return False
+    return True
+
+
 def _why_no_recording(run_dir: Path) -> str:
     """Why a trial folder holds no recording.rrd, from what it does hold."""
+    import yaml
+
     from mrbench.store.runs import TrialFolder
 
     if (run_dir / "recording.parts").is_dir():
@@ -358,7 +401,14 @@ def _why_no_recording(run_dir: Path) -> str:
             "an archived trial: the archive keeps no recording (`mrbench video` draws its "
             "traced test runs)"
         )
-    return "its run recorded nothing (run.record_every=0)"
+    overrides = run_dir / "overrides.yaml"
+    given = yaml.safe_load(overrides.read_text()) if overrides.is_file() else []
+    if any(str(o).replace(" ", "") == "run.record_every=0" for o in given or []):
+        return "its run recorded nothing (run.record_every=0)"
+    return (
+        "the trial recorded, and its recording.rrd is gone (removed or not copied): "
+        "`mrbench run` with the same overrides and run.fresh=true records it again"
+    )
 
 
 @app.command()

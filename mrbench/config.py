@@ -191,6 +191,7 @@ class RunCfg:
     record_every: int = MISSING
     peak_every: int = MISSING
     stop_at: int | None = MISSING
+    other_code: bool = MISSING
 
 
 SCHEMAS: Final[dict[str, type]] = {

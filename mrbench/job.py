@@ -19,6 +19,7 @@ from mrbench.bench.peak import PeakProbe, peak_dtypes
 from mrbench.config import ConfigError
 from mrbench.machine import choose_precision, cpu_info
 from mrbench.stop import Interrupt, handle, leave_if_a_worker
+from mrbench.store.code import CodeMismatch
 from mrbench.store.progress import Progress
 from mrbench.store.runs import (
     Busy,
@@ -200,7 +201,7 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
             )
     except Busy as err:
         return result | {"status": "busy", "error": str(err)}
-    except (ConfigMismatch, ConfigError, MetaError) as err:
+    except (ConfigMismatch, CodeMismatch, ConfigError, MetaError) as err:
         return result | {"status": "refused", "error": str(err)}
     except OSError as err:  # the folder cannot be made or written
         return result | {"error": f"{type(err).__name__}: {err}"}

@@ -52,6 +52,7 @@ def split_args(args: list[str]) -> Args:
         if not folder.is_dir():
             raise ConfigError(f"--config-dir {ns.config_dir}: no such folder")
         overrides = _with_search_path(overrides, folder)
+    _check_search_path(overrides)
     return Args(overrides, bool(ns.multirun), not quiet)
 
 
@@ -80,6 +81,19 @@ def _with_search_path(overrides: list[str], folder: Path) -> list[str]:
             joined = f"file://{folder}" + (f",{rest}" if rest else "")
             return [*overrides[:n], f"hydra.searchpath=[{joined}]", *overrides[n + 1 :]]
     return [*overrides, f"hydra.searchpath=[file://{folder}]"]
+
+
+def _check_search_path(overrides: list[str]) -> None:
+    """Each `file://` folder of a `hydra.searchpath=[…]` override exists (Hydra itself only
+    warns, and trains with the defaults)."""
+    for item in overrides:
+        key, sep, value = item.partition("=")
+        if key.lstrip("+") != "hydra.searchpath" or not sep:
+            continue
+        for entry in value.strip().strip("[]").split(","):
+            entry = entry.strip().strip("'\"")
+            if entry.startswith("file://") and not Path(entry[7:]).expanduser().is_dir():
+                raise ConfigError(f"hydra.searchpath: {entry}: no such folder")
 
 
 def _flags(parser: argparse.ArgumentParser) -> list[str]:
@@ -120,6 +134,17 @@ def _parse(parser: OverridesParser, overrides: list[str]) -> list[Any]:
     try:
         return parser.parse_overrides(overrides)
     except Exception as err:  # hydra's parser raises its own exception types
+        for item in overrides:  # which one, and how to write it
+            key, sep, value = item.partition("=")
+            try:
+                parser.parse_overrides([item])
+            except Exception:  # the same parser's error, now for this one item
+                if sep and not value.startswith(("'", '"', "[", "{")):
+                    raise ConfigError(
+                        f"{item}: Hydra cannot read this value unquoted; quote it: "
+                        f"'{key}=\"{value}\"'"
+                    ) from None
+                break
         raise ConfigError(str(err).splitlines()[0]) from None
 
 

@@ -80,7 +80,7 @@ def stop_with_the_workers(signum: int, frame: object) -> None:
         with contextlib.suppress(ProcessLookupError):
             os.kill(pid, signum)
     deadline = time.monotonic() + 30
-    while time.monotonic() < deadline and any(_alive(pid) for pid in children):
+    while time.monotonic() < deadline and any(alive(pid) for pid in children):
         time.sleep(0.05)
     raise KeyboardInterrupt(f"signal {signum}")
 
@@ -100,7 +100,7 @@ def _children(signum: int) -> list[int]:
     return found
 
 
-def _alive(pid: int) -> bool:
+def alive(pid: int) -> bool:
     """Running, not a zombie waiting to be reaped."""
     try:
         return _stat(Path(f"/proc/{pid}"))[0] != "Z"

@@ -74,6 +74,9 @@ def _cut(path: Path, how: str) -> None:
         path.write_bytes(data[: len(data) - len(lines[-1]) // 2 - 1])
     elif how == "line end":
         path.write_bytes(b"".join(lines[:-1]))
+    elif how == "last evaluation":  # every row of it, at a line end: the table looks whole
+        last = lines[-1].split(b",")[0]
+        path.write_bytes(b"".join(line for line in lines if line.split(b",")[0] != last))
     else:  # header only
         path.write_bytes(lines[0])
 
@@ -84,6 +87,7 @@ def _cut(path: Path, how: str) -> None:
         ("eval.csv", "mid-line"),
         ("eval.csv", "line end"),
         ("eval.csv", "header"),
+        ("eval.csv", "last evaluation"),
         ("train.csv", "mid-line"),
         ("train.csv", "line end"),
     ],
@@ -229,3 +233,22 @@ def test_report_settings_can_be_set_and_bad_ones_are_refused(
         done = _cli("report", tiny_runs, "--out", tmp_path / "b", "--set", item)
         assert done.returncode == 2 and named in done.stderr, (item, done.stderr)
         assert not (tmp_path / "b").exists()
+
+
+@pytest.mark.parametrize(
+    ("arg", "said"),
+    [
+        ("run.dir=/tmp/ラン_ü", """quote it: 'run.dir="/tmp/ラン_ü"'"""),
+        ("run.dir=/tmp/a=b", """quote it: 'run.dir="/tmp/a=b"'"""),
+        ("hydra.searchpath=[file:///nope]", "hydra.searchpath: file:///nope: no such folder"),
+    ],
+)
+def test_an_override_hydra_misreads_is_refused_saying_what_to_type(arg: str, said: str) -> None:
+    """Hydra's lexer message ("LexerNoViableAltException") or its warning for a missing
+    search path (it trains with the defaults) become one line that names the fix."""
+    from mrbench.config import ConfigError
+    from mrbench.precheck import check_args
+
+    with pytest.raises(ConfigError) as err:
+        check_args(["+experiment=tiny", arg])
+    assert said in str(err.value)

@@ -82,6 +82,7 @@ def test_view_of_a_folder_without_a_recording_is_a_clear_error(tmp_path: Path) -
     (tmp_path / "config.yaml").write_text("robots: {agents: {slow: 0.5}}\n")
     (tmp_path / "meta.json").write_text('{"status": "complete"}')
     (tmp_path / ".lock").touch()  # it ran here (an archived copy has no lock file)
+    (tmp_path / "overrides.yaml").write_text("- run.record_every=0\n")
     proc = subprocess.run(
         [sys.executable, "-m", "mrbench.cli", "view", str(tmp_path)],
         capture_output=True,

@@ -847,3 +847,20 @@ def test_a_report_again_drops_the_figures_it_no_longer_draws_and_keeps_other_fil
     assert not list(out.glob("fig6_collisions.*"))
     assert (out / "my_notes.txt").read_text() == "mine"
     assert (out / "fig9_curriculum.png").is_file() and (out / "summary.md").is_file()
+
+
+def test_a_stopped_reports_temporary_folder_goes_with_the_next_report(tmp_path: Path) -> None:
+    """A report killed half way leaves `.NAME.PID.*.tmp`; the next report into NAME removes
+    it once its process is gone, and leaves a running report's own (and a user's)."""
+    import os
+
+    from mrbench.report.summary import _clear_stopped
+
+    out = tmp_path / "paper_world"
+    stopped = tmp_path / f".paper_world.{2**22 + 12345}.abc.tmp"  # above Linux's pid_max
+    running = tmp_path / f".paper_world.{os.getpid()}.def.tmp"
+    mine = tmp_path / ".paper_world.notes.tmp"
+    for folder in (stopped, running, mine):
+        folder.mkdir()
+    _clear_stopped(out)
+    assert not stopped.exists() and running.is_dir() and mine.is_dir()

@@ -150,3 +150,27 @@ def test_matched_takes_the_heading_each_trial_drove_at_the_end_of_training() -> 
     ]
     exp = Experiment("e", {"c": Condition("c", trials)})
     assert matched(exp) == {"c": {0: 300.0, 1: 250.0, 2: 90.0}}
+
+
+def test_bad_networks_name_their_trial_and_the_others_are_retested(store: Path) -> None:
+    """A truncated, a foreign (another trial's config: other robots) and a garbage
+    final.pt each get one line naming the trial; a missing one is said to be skipped; the
+    fourth trial is retested, and the command exits 1. Fails on a plain torch.load (a
+    traceback, and no trial retested)."""
+    import torch
+
+    folders = sorted(store.glob("tiny/*/seed=*"))
+    assert len(folders) == 4
+    truncated, foreign, garbage, good = (f / "checkpoints" / "final.pt" for f in folders)
+    truncated.write_bytes(truncated.read_bytes()[:100])
+    torch.save({"someone": {"weight": torch.zeros(2)}}, foreign)
+    garbage.write_bytes(b"not a checkpoint at all")
+    done = cli("retest", store, "--evals", "1")
+    assert done.returncode == 1 and "Traceback" not in done.stderr, done.stderr[-2000:]
+    for path in (truncated, foreign, garbage):
+        assert f"{path.parent.parent}: checkpoints/final.pt is not this trial's" in done.stderr
+    assert "3 of 4 trials not retested" in done.stderr
+    assert [p.name for p in (good.parent.parent / "retest").glob("*.csv")] == ["as-run.csv"]
+    good.unlink()
+    again = cli("retest", store, "--evals", "1")
+    assert f"skipped {good.parent.parent}: no checkpoints/final.pt" in again.stderr

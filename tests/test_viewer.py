@@ -145,3 +145,22 @@ def _colour_pixels(png: Path) -> dict[int, int]:
 
     image = cv2.imread(str(png))[:, :, ::-1].astype(np.int16)  # (H, W, 3) RGB
     return {i: int((np.abs(image - robot_rgb(i)).max(axis=-1) <= 10).sum()) for i in range(3)}
+
+
+@pytest.mark.skipif(shutil.which("xvfb-run") is None, reason="needs Debian's xvfb")
+def test_the_native_viewer_listens_on_loopback_only(tiny_runs: Path) -> None:
+    """rerun's native viewer binds its gRPC port to 0.0.0.0 unless told; `mrbench view`
+    tells it 127.0.0.1."""
+    command = ["xvfb-run", "-a", sys.executable, "-m", "mrbench.cli", "view"]
+    command += [str(_trial(tiny_runs)), "--port", "9887"]
+    env = os.environ | {"WGPU_BACKEND": "vulkan"}
+    proc = subprocess.Popen(command, env=env, start_new_session=True)
+    try:
+        deadline, listening = time.monotonic() + 120, ""
+        while time.monotonic() < deadline and ":9887" not in listening:
+            time.sleep(1)
+            listening = subprocess.run(["ss", "-ltn"], capture_output=True, text=True).stdout
+        assert "127.0.0.1:9887" in listening and "0.0.0.0:9887" not in listening, listening
+    finally:
+        os.killpg(proc.pid, 15)
+        proc.wait(timeout=30)

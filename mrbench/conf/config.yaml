@@ -42,6 +42,7 @@ run:
   record_every: 10        # recording.rrd: every n-th training step (0: no recording)
   peak_every: 1000        # steps between samples of the matmul peak, ≈ 0.1 s each (meta.json; 0: none)
   stop_at: null           # environment step at which to checkpoint and stop, to resume later (null: the end)
+  other_code: false       # true: resume a trial with code other than what trained it, recorded in meta.json
 
 hydra:
   job:

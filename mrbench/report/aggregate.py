@@ -79,6 +79,14 @@ class Experiment:
         found = [c for c in self.conditions.values() if c.curriculum == curriculum]
         return found[0] if len(found) == 1 else None
 
+    def without_curriculum(self) -> Condition | None:
+        """The paper's condition without curriculum (`paper_conditions[0]`)."""
+        return self.paper(settings().paper_conditions[0])
+
+    def with_curriculum(self) -> Condition | None:
+        """The paper's curriculum condition (`paper_conditions[1]`)."""
+        return self.paper(settings().paper_conditions[1])
+
     def is_paper(self, cond: Condition) -> bool:
         """Whether `cond` is what the verdicts read for the paper's curriculum it runs."""
         paper = cond.curriculum in settings().paper_conditions
@@ -147,7 +155,18 @@ def _incomplete_tables(
         return (
             f"train.csv ends at step {int(train['env_step'].iloc[-1]):,} of {total:,} (cut short?)"
         )
-    runs = (config.get("train") or {}).get("eval_runs") if isinstance(config, dict) else None
+    train_cfg = (config.get("train") or {}) if isinstance(config, dict) else {}
+    every = train_cfg.get("eval_every")
+    warmup = ((config.get("agent") or {}) if isinstance(config, dict) else {}).get("warmup")
+    if isinstance(total, int) and isinstance(every, int) and isinstance(warmup, int):
+        due = [s for s in range(every, total + 1, every) if s >= warmup]  # loop.evaluation_steps
+        found = evals.groupby("eval")["env_step"].first()
+        if len(found) < len(due) or (len(due) and int(found.iloc[-1]) < due[-1]):
+            return (
+                f"eval.csv has {len(found)} of the {len(due)} evaluations the trial makes, "
+                f"the last at step {int(found.iloc[-1]) if len(found) else 0:,} (cut short?)"
+            )
+    runs = train_cfg.get("eval_runs")
     if isinstance(runs, int):
         short = evals.groupby("eval").size().loc[lambda n: n != runs]
         if len(short):

@@ -40,7 +40,9 @@ def configure(overrides: list[str] | tuple[str, ...] = ()) -> ReportSettings:
     keys = {f.name for f in dataclasses.fields(ReportSettings)}
     for item in overrides:
         key, sep, _ = item.partition("=")
-        if not sep or key.split(".")[0] not in keys:
+        if not sep:
+            raise ConfigError(f"--set {item}: no '='; KEY=VALUE with KEY one of {sorted(keys)}")
+        if key.split(".")[0] not in keys:
             raise ConfigError(
                 f"--set {item}: not a report setting; KEY=VALUE with KEY one of {sorted(keys)}"
             )
@@ -77,6 +79,15 @@ def _settings(overrides: tuple[str, ...]) -> ReportSettings:
             isinstance(typed.paper_experiments, list) and len(typed.paper_experiments) >= 1,
             "a list of one or more experiment names, e.g. [curriculum]",
         ),
+        (
+            "paper_conditions",
+            isinstance(typed.paper_conditions, list)
+            and len(typed.paper_conditions) == 2
+            and all(isinstance(c, str) and c for c in typed.paper_conditions),
+            "two curriculum names, without curriculum first, e.g. [none, slow_first]",
+        ),
+        ("labels", isinstance(typed.labels, dict), "a mapping, e.g. {none: without curriculum}"),
+        ("colours", isinstance(typed.colours, dict), "a mapping, e.g. {none: C0}"),
         ("alpha", 0 < typed.alpha < 1, "in (0, 1)"),
         ("power", 0 < typed.power < 1, "in (0, 1)"),
     ):

@@ -195,7 +195,7 @@ def hand_over(exp: Experiment, slow: str, finals: dict[str, dict[int, float]]) -
     `curriculum.hand_over=best`), its best one, and the trial's final score beside the
     final score of the same seed without curriculum (`finals`: condition → seed → score)."""
     rows = []
-    baseline = exp.paper("none")
+    baseline = exp.without_curriculum()
     for cond in exp.conditions.values():
         plan = [s["name"] for s in cond.trials[0].config["curriculum"]["stages"]]
         frozen = [k for k, name in enumerate(plan) if k and not _learning(cond, name, slow)]

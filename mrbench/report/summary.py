@@ -33,6 +33,7 @@ from mrbench.report.stats import (
     prob_improvement,
     seeds_needed,
 )
+from mrbench.stop import alive
 
 # SPEC §2: our defaults where the paper is silent, as config keys.
 ASSUMPTIONS: Final = [
@@ -77,6 +78,28 @@ def _get(config: dict[str, Any], dotted: str) -> Any:
     for part in dotted.split("."):
         node = node.get(part) if isinstance(node, dict) else None
     return node
+
+
+def _clear_stopped(out: Path) -> None:
+    """Remove the temporary folders of reports into `out` that were stopped half way (their
+    process is gone); a report still running keeps its own."""
+    for left in out.parent.glob(f".{out.name}.*.tmp"):
+        pid = left.name[len(out.name) + 2 :].split(".")[0]
+        if left.is_dir() and pid.isdigit() and not alive(int(pid)):
+            shutil.rmtree(left, ignore_errors=True)
+
+
+def _commit(meta: dict) -> str:
+    """The trial's commit; each segment's, marked, for a trial resumed with other code
+    (`run.other_code=true`)."""
+    segments = meta.get("segments")
+    if not segments:
+        return str((meta.get("git") or {}).get("commit"))[:7]
+    parts = [
+        f"{str((s.get('git') or {}).get('commit'))[:7]} from step {s['from_step']:,}"
+        for s in segments
+    ]
+    return f"**{len(segments)} versions of the code**: {', '.join(parts)}"
 
 
 def _precision(trial: TrialData) -> str:
@@ -262,8 +285,10 @@ Verdict = tuple[str, tuple[str, str], tuple[str, str]]
 def verdicts(exp: Experiment, overtakes: pd.DataFrame) -> list[Verdict]:
     """The three verdicts of one experiment, each with the paper's words and its criterion;
     `overtakes` is figures.overtake_table(exp)."""
-    with_c, without = exp.paper("slow_first"), exp.paper("none")
-    several = without is None and any(c.curriculum == "none" for c in exp.conditions.values())
+    with_c, without = exp.with_curriculum(), exp.without_curriculum()
+    several = without is None and any(
+        c.curriculum == settings().paper_conditions[0] for c in exp.conditions.values()
+    )
     walls = (
         collisions.verdict_walls_then_robots(without)
         if not several  # several no-curriculum conditions, none of them the paper's (the screen)
@@ -347,7 +372,7 @@ def write(
         lines.append(
             f"| {t.name} | {cpu.get('model', '?')} | {flag[cpu.get('avx512_bf16')]} | "
             f"{flag[cpu.get('amx_bf16')]} | {_precision(t)} | "
-            f"{t.meta.get('device', '?')} | {str((t.meta.get('git') or {}).get('commit'))[:7]} |"
+            f"{t.meta.get('device', '?')} | {_commit(t.meta)} |"
         )
         if t.meta.get("precision_reason"):
             reasons[f"{t.meta['precision']}: {t.meta['precision_reason']}"] = None
@@ -372,7 +397,7 @@ def write(
             f"{_fmt_steps(reach['multi_step'])} "
             f"three-robot steps, {_fmt_steps(reach['env_step'])} environment steps"
         )
-    with_c, without = exp.paper("slow_first"), exp.paper("none")
+    with_c, without = exp.with_curriculum(), exp.without_curriculum()
     if with_c and without:
         comp = prob_improvement(final_scores(with_c), final_scores(without))
         lines.append(
@@ -563,7 +588,7 @@ def _retest_section(exp: Experiment) -> list[str]:
             "",
             *stages.markdown(retests.by_seed(exp, name)),
         ]
-    papers = {c: exp.paper(c) for c in ("slow_first", "none")}
+    papers = {c: exp.paper(c) for c in settings().paper_conditions}
     names = {c: cond.name for c, cond in papers.items() if cond is not None}
     if len(names) < 2:
         return lines
@@ -573,7 +598,7 @@ def _retest_section(exp: Experiment) -> list[str]:
         "end of training (counterclockwise for `−−−`, as run otherwise)",
     }
     for reading, scores in retests.readings(exp).items():
-        with_c, without = (scores.get(names[c], {}) for c in ("slow_first", "none"))
+        without, with_c = (scores.get(names[c], {}) for c in settings().paper_conditions)
         if min(len(with_c), len(without)) < 2:
             continue
         x, y = np.array(list(with_c.values())), np.array(list(without.values()))
@@ -708,9 +733,12 @@ def report(
     is the first-world baseline of a screen of the world's readings; `others`, every
     experiment loaded, where the paper's comparison in another world is looked up."""
     out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}.", suffix=".tmp"))
+    _clear_stopped(out)
+    tmp = Path(
+        tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}.{os.getpid()}.", suffix=".tmp")
+    )
     try:
-        without = exp.paper("none")
+        without = exp.without_curriculum()
         if without is not None:
             figures.fig6(exp, without, tmp)
         figures.fig9(exp, tmp)

@@ -132,7 +132,7 @@ def figure(exps: dict[str, Experiment], out: Path) -> pd.DataFrame:
                 alpha=0.15,
             )
             tables.append(_tidy(band, name, figures.label(cond), "test-run steps", "steps"))
-        without = exp.paper("none")
+        without = exp.without_curriculum()
         if without is None:
             continue
         fig6 = figures.fig6_table(without).reset_index()

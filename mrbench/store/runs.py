@@ -19,7 +19,6 @@ import json
 import os
 import platform
 import socket
-import subprocess
 import tempfile
 from collections.abc import Iterator
 from importlib import metadata
@@ -32,6 +31,7 @@ from omegaconf import DictConfig, OmegaConf
 from mrbench.machine import choose_precision, cpu_info
 from mrbench.sim.arena import HEADINGS
 from mrbench.sim.rules import CONTACTS, ISLAND_PIXEL, RESTART_TURNS
+from mrbench.store.code import identity, resume_segments
 from mrbench.trial.curriculum import HAND_OVER, Stage
 
 CHECKPOINTS_KEPT: Final[int] = 2
@@ -213,32 +213,6 @@ def from_tensors(obj: Any) -> Any:
     return obj
 
 
-def _git() -> dict[str, Any]:
-    """The commit of the code that runs: the checkout's, or for an installed package the
-    one stamped into it at build time (setup.py: mrbench/BUILD_COMMIT); None for neither."""
-    root = Path(__file__).resolve().parents[2]  # the checkout mrbench/ sits in
-
-    def git(*args: str) -> str:
-        try:
-            out = subprocess.run(["git", *args], cwd=root, capture_output=True, text=True)
-        except OSError:  # no git on this machine
-            return ""
-        return out.stdout.strip() if out.returncode == 0 else ""
-
-    stamp = Path(__file__).resolve().parents[1] / "BUILD_COMMIT"  # only in a built package
-    if stamp.is_file():
-        try:
-            built = json.loads(stamp.read_text())
-        except (OSError, ValueError):
-            built = {}
-        return {"commit": built.get("commit"), "dirty": built.get("dirty"), "from": "build"}
-    commit = git("rev-parse", "HEAD")
-    return {
-        "commit": commit or None,
-        "dirty": bool(git("status", "--porcelain")) if commit else None,
-    }
-
-
 def _versions() -> dict[str, str]:
     out = {}
     for name in PACKAGES:
@@ -321,7 +295,13 @@ class TrialFolder:
         return meta
 
     def start_meta(self, cfg: DictConfig, total_steps: int) -> None:
+        """meta.json at a trial's start or resume; a resume with other precision or other
+        code is refused (`run.other_code=true` goes on and records the code's segments)."""
         precision, reason = choose_precision(str(cfg.agent.precision), str(cfg.device), cpu_info())
+        git = identity()
+        segments = resume_segments(
+            self.meta(), git, self.resume_step(), bool(cfg.run.other_code), str(self.path)
+        )
         before = self.meta().get("precision")
         if before is not None and before != precision and self.meta().get("steps_done"):
             raise ConfigMismatch(
@@ -337,7 +317,8 @@ class TrialFolder:
             error=None,
             steps_done=self.meta().get("steps_done", 0),
             steps_total=total_steps,
-            git=_git(),
+            git=git,
+            **({"segments": segments} if segments else {}),
             versions=_versions(),
             host=socket.gethostname(),
             cpu=cpu_info(),

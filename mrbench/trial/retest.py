@@ -48,21 +48,23 @@ def retest_config(folder: Path, overrides: list[str]) -> DictConfig:
     return validate(cfg)
 
 
-def trained_trials(runs_dir: Path) -> list[Path]:
-    """The complete trials under `runs_dir` that kept their final networks."""
+class NetworksError(ValueError):
+    """A trial's checkpoints/final.pt cannot be read as its robots' networks."""
+
+
+def trained_trials(runs_dir: Path) -> tuple[list[Path], list[Path]]:
+    """The complete trials under `runs_dir` that kept their final networks, and the
+    complete ones that did not (said, not skipped in silence)."""
     if not runs_dir.is_dir():
         raise ConfigError(f"RUNS_DIR {runs_dir}: no such folder")
-    found = [
-        f
-        for f in trial_folders(runs_dir)
-        if complete(f) and (f / "checkpoints" / "final.pt").is_file()
-    ]
+    done = [f for f in trial_folders(runs_dir) if complete(f)]
+    found = [f for f in done if (f / "checkpoints" / "final.pt").is_file()]
     if not found:
         raise ConfigError(
             f"RUNS_DIR {runs_dir}: no complete trial with checkpoints/final.pt "
             "(an archive keeps no networks: retest the run store the trials ran in)"
         )
-    return found
+    return found, [f for f in done if f not in found]
 
 
 def retest(folder: Path, overrides: list[str], evaluations: int) -> pd.DataFrame:
@@ -79,13 +81,19 @@ def retest(folder: Path, overrides: list[str], evaluations: int) -> pd.DataFrame
     cfg = retest_config(folder, overrides)
     torch.set_num_threads(int(cfg.threads))
     use_deterministic_algorithms()
-    networks = torch.load(folder / "checkpoints" / "final.pt", weights_only=True)
     agents = list(cfg.robots.agents)
     learners = {}
-    for a in agents:
-        learner = DQNAgent.from_config(cfg, np.random.default_rng(0))  # greedy: no draws
-        learner.q.load_state_dict(networks[a])
-        learners[a] = learner
+    try:  # torch raises many kinds for a truncated, foreign or garbage file
+        networks = torch.load(folder / "checkpoints" / "final.pt", weights_only=True)
+        for a in agents:
+            learner = DQNAgent.from_config(cfg, np.random.default_rng(0))  # greedy: no draws
+            learner.q.load_state_dict(networks[a])
+            learners[a] = learner
+    except Exception as err:
+        why = f"{type(err).__name__}: {str(err).strip().splitlines()[0] if str(err) else ''}"
+        raise NetworksError(
+            f"{folder}: checkpoints/final.pt is not this trial's networks ({why[:200]})"
+        ) from None
     evaluator = Evaluator(cfg, agents, int(cfg.train.eval_runs))
     rows = []
     try:
