@@ -187,7 +187,10 @@ def compare_stores(
     for line in terminal(result):
         typer.echo(line)
     if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+        except OSError as err:
+            raise fail(f"--out {out}: cannot be made ({err.strerror})") from None
         (out / "summary.md").write_text("\n".join(markdown(result, mine, ref)))
         overlays(result, out)
         typer.echo(f"the table and its rules: {out / 'summary.md'}; figures: {out}/*.png")

@@ -98,6 +98,7 @@ def test_the_command_exits_by_what_it_found_and_refuses_bad_input(tmp_path: Path
         [str(tmp_path / "nope"), str(ref)],
         [str(tmp_path / "empty"), str(ref)],
         [str(ref), str(ref), "--out", str(tmp_path / "file")],
+        [str(ref), str(ref), "--out", "/proc/mrbench-cannot"],  # found after the comparison
     ):
         bad = _cli(*args)
         assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1, bad.stderr
