@@ -34,7 +34,7 @@ from mrbench.trial import loop as trial_lib
 from mrbench.view.record import Recorder
 
 
-class StopAt(Exception):  # noqa: N818: a planned stop, not an error
+class StopAt(Exception):  # a planned stop, not an error
     """`run.stop_at` reached: the trial is checkpointed there, to resume later."""
 
 
