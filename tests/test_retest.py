@@ -174,3 +174,15 @@ def test_bad_networks_name_their_trial_and_the_others_are_retested(store: Path) 
     good.unlink()
     again = cli("retest", store, "--evals", "1")
     assert f"skipped {good.parent.parent}: no checkpoints/final.pt" in again.stderr
+
+
+def test_a_committed_archive_is_not_retested_in_place() -> None:
+    """retest writes retest/ into each trial folder: into results/ that would change the
+    committed archive. Fails if the committed trials are retested (minutes, and files)."""
+    archive = Path(__file__).resolve().parent.parent / "results" / "paper_world"
+    if not archive.is_dir():
+        pytest.skip("nothing archived")
+    done = cli("retest", archive)
+    assert done.returncode == 2 and "is committed to git (an archive)" in done.stderr
+    assert "mrbench archive" in done.stderr and len(done.stderr.strip().splitlines()) == 1
+    assert not list(archive.glob("*/seed=*/retest/as-run.csv"))

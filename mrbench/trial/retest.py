@@ -64,7 +64,29 @@ def trained_trials(runs_dir: Path) -> tuple[list[Path], list[Path]]:
             f"RUNS_DIR {runs_dir}: no complete trial with checkpoints/final.pt "
             "(an archive keeps no networks: retest the run store the trials ran in)"
         )
+    committed = [f for f in found if _committed(f)]
+    if committed:
+        raise ConfigError(
+            f"RUNS_DIR {runs_dir}: {committed[0]} is committed to git (an archive): retest a "
+            f"copy, e.g. `mrbench archive {runs_dir} mine && mrbench retest mine`"
+        )
     return found, [f for f in done if f not in found]
+
+
+def _committed(folder: Path) -> bool:
+    """Whether the trial folder's meta.json is tracked by git (retest writes into it)."""
+    import subprocess
+
+    try:
+        done = subprocess.run(
+            ["git", "ls-files", "--error-unmatch", "meta.json"],
+            cwd=folder,
+            capture_output=True,
+            check=False,
+        )
+    except OSError:  # no git on this machine
+        return False
+    return done.returncode == 0
 
 
 def retest(folder: Path, overrides: list[str], evaluations: int) -> pd.DataFrame:
