@@ -9,6 +9,7 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+from omegaconf import OmegaConf
 
 from mrbench.report.aggregate import TrialData
 from mrbench.sim.arena import Arena
@@ -72,7 +73,7 @@ def _count(trial: TrialData, agents: list[str], trace: Any) -> list[int] | None:
         return None
     counter = TracedPasses(
         {a: float(v) for a, v in trial.config["robots"]["agents"].items()},
-        Arena.from_config(_Attrs(trial.config["arena"])),
+        Arena.from_config(OmegaConf.create(trial.config["arena"])),
         float(trial.config["robots"]["diameter"]),
     )
     counts = []
@@ -82,10 +83,3 @@ def _count(trial: TrialData, agents: list[str], trace: Any) -> list[int] | None:
         met = {agents[i] for i in trace["hit_agent"][mine]}
         counts.append(count_run(counter, agents, trace["poses"][j, : survived + 1], met))
     return counts
-
-
-class _Attrs:
-    """A config section's dict read as attributes (`Arena.from_config` reads `cfg.kind`)."""
-
-    def __init__(self, data: dict) -> None:
-        self.__dict__.update(data)
