@@ -155,9 +155,9 @@ def _incomplete_tables(
         return (
             f"train.csv ends at step {int(train['env_step'].iloc[-1]):,} of {total:,} (cut short?)"
         )
-    train_cfg = (config.get("train") or {}) if isinstance(config, dict) else {}
-    every = train_cfg.get("eval_every")
-    warmup = ((config.get("agent") or {}) if isinstance(config, dict) else {}).get("warmup")
+    cfg = config if isinstance(config, dict) else {}
+    train_cfg = cfg.get("train") or {}
+    every, warmup = train_cfg.get("eval_every"), (cfg.get("agent") or {}).get("warmup")
     if isinstance(total, int) and isinstance(every, int) and isinstance(warmup, int):
         due = [s for s in range(every, total + 1, every) if s >= warmup]  # loop.evaluation_steps
         found = evals.groupby("eval")["env_step"].first()

@@ -3,8 +3,8 @@
 Only the distribution over seeds reproduces across machines, so each measure the verdicts
 read is compared as two samples of seeds: an equivalence margin tied to REF's seed-to-seed
 spread decides "agrees", a rank test "differs", and anything else is "too few seeds to
-tell". Where two trials share seed, condition, CPU class, precision, torch build and
-commit, their tables are compared row by row as well.
+tell". Where two trials share seed, condition, CPU class, precision and torch build,
+their tables are compared row by row as well (naming both commits where they differ).
 """
 
 from __future__ import annotations
@@ -358,7 +358,7 @@ def _coverage_note(side: str, cond: Condition, steps: int) -> str | None:
 def pair_conditions(
     mine: Experiment, ref: Experiment, explicit: dict[str, str]
 ) -> tuple[list[tuple[str, str]], list[str]]:
-    """(MINE name, REF name) pairs and how they were found: as `--pair MINE=REF` says, then
+    """(MINE name, REF name) pairs and how they were found: as `--pair MINE:REF` says, then
     by name, then a REF condition with no namesake by its curriculum, where each side has
     exactly one unpaired condition of it (`curriculum=none,train.steps=40000` reads as
     `curriculum=none`)."""
@@ -370,10 +370,12 @@ def pair_conditions(
             )
     pairs = list(explicit.items())
     notes = [f"MINE `{m}` compared with REF `{r}` (--pair)" for m, r in pairs]
-    for name in ref.conditions:
-        if name in mine.conditions and name not in dict(pairs) and name not in explicit.values():
-            pairs.append((name, name))
-    left_mine = [c for c in mine.conditions.values() if c.name not in dict(pairs)]
+    pairs += [
+        (n, n)
+        for n in ref.conditions
+        if n in mine.conditions and n not in explicit and n not in explicit.values()
+    ]
+    left_mine = [c for c in mine.conditions.values() if c.name not in {m for m, _ in pairs}]
     left_ref = [c for c in ref.conditions.values() if c.name not in {r for _, r in pairs}]
     for r in left_ref:
         same = [c for c in left_mine if c.curriculum == r.curriculum]
