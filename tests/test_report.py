@@ -549,6 +549,44 @@ def test_conditions_are_labelled_and_coloured_by_what_differs(store: Path, tmp_p
     assert set(fig9["condition"]) == set(labels.values())
 
 
+def test_a_users_own_curriculum_is_coloured_labelled_sized_and_tested(
+    store: Path, tmp_path: Path
+) -> None:
+    # must catch: a curriculum without a colour drawn in matplotlib's first colour (the
+    # same blue as no curriculum), its first stage called "slow robot alone", the stage
+    # spans taken unscaled (first 10,000 in a toy trial), (c) read only from the paper's
+    # two names, and a title that runs off the figure
+    import warnings
+
+    from mrbench.report import figures, summary
+
+    paper = load([store])["exp"].conditions["curriculum=slow_first"]
+    assert figures.alone(paper) == "slow robot"
+    name = "curriculum=fast_first,arena.corridor_width=1.2,robots.diameter=0.18,train.steps=2000"
+    mine = store / "exp" / name
+    (store / "exp" / "curriculum=slow_first").rename(mine)
+    for path in mine.glob("seed=*/config.yaml"):
+        config = yaml.safe_load(path.read_text())
+        config["curriculum"].update(name="fast_first", scale=0.01)
+        config["curriculum"]["stages"][0].update(present=["fast_1", "fast_2"], learning=None)
+        path.write_text(yaml.safe_dump(config))
+    exp = load([store])["exp"]
+    cond = exp.conditions[name]
+    colours = figures.colours(exp)
+    assert colours["curriculum=none"] == "tab:blue"
+    assert colours[name] in figures.OTHER_COLOURS  # not None: matplotlib's blue
+    assert figures.label(cond).startswith("fast_first, arena.corridor_width=1.2")
+    assert figures.alone(cond) == "fast_1, fast_2"
+    assert summary._stage_lengths(exp) == [60, 100]  # 6,000 and 10,000 times 0.01
+    (c,) = [v for v in summary.verdicts(exp, figures.overtake_table(exp)) if v[0][:3] == "(c)"]
+    assert c[0] == f"(c) the curriculum speeds learning up (`{name}`)"
+    assert c[1][1].startswith("P(curriculum learns faster) = 1.00")  # 300+ against 50–220
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        report(exp, tmp_path / "out")
+    assert not [w for w in caught if "constrained_layout" in str(w.message)]
+
+
 @pytest.mark.parametrize(
     ("with_scores", "without_scores", "verdict"),
     [

@@ -87,6 +87,16 @@ class Experiment:
         """The paper's curriculum condition (`paper_conditions[1]`)."""
         return self.paper(settings().paper_conditions[1])
 
+    def curricula(self) -> list[Condition]:
+        """The curriculum conditions (c) sets against no curriculum: the paper's where the
+        experiment runs it, else every condition with a curriculum other than
+        `paper_conditions[0]` (a user's own, e.g. fast robots first)."""
+        paper = self.with_curriculum()
+        if paper is not None:
+            return [paper]
+        none = settings().paper_conditions[0]
+        return [c for c in self.conditions.values() if c.curriculum != none]
+
     def is_paper(self, cond: Condition) -> bool:
         """Whether `cond` is what the verdicts read for the paper's curriculum it runs."""
         paper = cond.curriculum in settings().paper_conditions

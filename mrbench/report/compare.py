@@ -538,7 +538,7 @@ def overlays(result: Comparison, out: Path) -> list[Path]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from mrbench.report.figures import eval_band, save
+    from mrbench.report.figures import alone, eval_band, save
 
     written = []
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.2), sharey=True, constrained_layout=True)
@@ -549,7 +549,7 @@ def overlays(result: Comparison, out: Path) -> list[Path]:
             mine = eval_band(pair.mine, "steps", solo=solo)
             if ref.empty or mine.empty:
                 continue
-            what = f"{name}, slow robot alone" if solo else name
+            what = f"{name}, {alone(pair.mine)} alone" if solo else name
             for ax, axis in zip(axes, ("multi_step", "env_step"), strict=True):
                 if solo and axis == "multi_step":
                     continue  # no three-robot steps yet

@@ -7,6 +7,7 @@ holds exactly the numbers drawn.
 from __future__ import annotations
 
 import math
+import textwrap
 from pathlib import Path
 from typing import Any, Final
 
@@ -32,24 +33,41 @@ plt.rcParams["svg.hashsalt"] = "mrbench"  # the same runs give the same files
 
 
 def label(condition: Condition) -> str:
-    """The curriculum's label, with the condition's other overrides (e.g. world=clockwise)."""
-    base = settings().labels.get(condition.curriculum, condition.name)
+    """The curriculum's label (its name where `labels` has none), with the condition's
+    other overrides (e.g. world=clockwise)."""
+    base = settings().labels.get(condition.curriculum, condition.curriculum)
     extra = [p for p in condition.name.split(",") if not p.startswith("curriculum=")]
     return ", ".join([base, *extra])
 
 
+def alone(condition: Condition) -> str:
+    """Who drives in the curriculum's first stage, for its legend: "slow robot" where that
+    is the slowest robot by itself (the paper's), else the robots' names."""
+    speeds = condition.trials[0].config["robots"]["agents"]
+    present = condition.trials[0].config["curriculum"]["stages"][0]["present"] or list(speeds)
+    if list(present) == [min(speeds, key=lambda a: (speeds[a], a))]:
+        return "slow robot"
+    return ", ".join(present)
+
+
+TITLE_WIDTH: Final = 135  # characters that fit one title line of a 12-inch figure
+
 OTHER_COLOURS: Final = ("tab:purple", "tab:brown", "tab:olive", "tab:cyan", "tab:pink")
 
 
-def colours(exp: Experiment) -> dict[str, str | None]:
-    """Each condition's colour: its curriculum's, or for a condition with other overrides
-    (e.g. world=clockwise) the next of `OTHER_COLOURS`, in the conditions' order."""
-    picked: dict[str, str | None] = {}
-    others = iter(OTHER_COLOURS * (1 + len(exp.conditions) // len(OTHER_COLOURS)))
-    for cond in exp.conditions.values():
-        plain = cond.name == f"curriculum={cond.curriculum}"
-        picked[cond.name] = settings().colours.get(cond.curriculum) if plain else next(others)
-    return picked
+def colours(exp: Experiment) -> dict[str, str]:
+    """Each condition's colour: its curriculum's, or for a curriculum `colours` does not
+    name or a condition with other overrides (e.g. world=clockwise) the next of
+    `OTHER_COLOURS` no named one uses, in the conditions' order: no two conditions share
+    a colour."""
+    named = {
+        cond.name: settings().colours.get(cond.curriculum)
+        for cond in exp.conditions.values()
+        if cond.name == f"curriculum={cond.curriculum}"
+    }
+    free = [c for c in OTHER_COLOURS if c not in named.values()]
+    others = iter(free * (1 + len(exp.conditions) // len(free)))
+    return {cond: named.get(cond) or next(others) for cond in exp.conditions}
 
 
 def _seeds(n: int) -> str:
@@ -165,6 +183,12 @@ def eval_band(cond: Condition, column: str, solo: bool) -> pd.DataFrame:
     return pd.concat([axes.loc[band.index], band], axis=1)
 
 
+def _stage_one(cond: Condition) -> str:
+    """Fig. 9's CSV name for a curriculum's first stage's evaluations."""
+    who = alone(cond)
+    return f"{'slow' if who == 'slow robot' else who} alone (stage 1)"
+
+
 def fig9(exp: Experiment, out: Path) -> pd.DataFrame:
     """Fig. 9: learning with and without curriculum, against three-robot and all steps."""
     tables = []
@@ -173,7 +197,7 @@ def fig9(exp: Experiment, out: Path) -> pd.DataFrame:
             band = eval_band(cond, "steps", solo)
             if band.empty:
                 continue
-            band.insert(0, "robots", "slow alone (stage 1)" if solo else "all robots")
+            band.insert(0, "robots", _stage_one(cond) if solo else "all robots")
             band.insert(0, "condition", label(cond))
             tables.append(band.reset_index())
     table = pd.concat(tables, ignore_index=True)
@@ -185,11 +209,11 @@ def fig9(exp: Experiment, out: Path) -> pd.DataFrame:
         for cond in exp.conditions.values():
             rows = table[table["condition"] == label(cond)]
             colour = colours(exp)[cond.name]
-            for robots, style in (("all robots", "-"), ("slow alone (stage 1)", ":o")):
+            for robots, style in (("all robots", "-"), (_stage_one(cond), ":o")):
                 part = rows[rows["robots"] == robots]
                 if part.empty or (robots != "all robots" and axis == "multi_step"):
                     continue
-                name = label(cond) + ("" if robots == "all robots" else ": slow robot alone")
+                name = label(cond) + ("" if robots == "all robots" else f": {alone(cond)} alone")
                 ax.plot(part[axis], part["steps_mean"], style, color=colour, label=name)
                 ax.fill_between(
                     part[axis], part["steps_low"], part["steps_high"], color=colour, alpha=0.2
@@ -201,10 +225,11 @@ def fig9(exp: Experiment, out: Path) -> pd.DataFrame:
     axes[0].set(ylabel=f"mean test-run steps (≤ {max_steps})", ylim=(0, max_steps * 1.05))
     seeds = ", ".join(f"{_seeds(len(c.trials))} {label(c)}" for c in exp.conditions.values())
     title = f"{exp.name}: Fig. 9, learning performance"
-    if len(exp.conditions) > 2:  # the variants beside the paper's two: one line is too long
-        fig.suptitle(f"{title} (95 % bands)\n{seeds}")
+    line = f"{title} ({seeds}; 95 % bands)"
+    if len(exp.conditions) > 2 or len(line) > TITLE_WIDTH:  # one line would run off
+        fig.suptitle(f"{title} (95 % bands)\n" + textwrap.fill(seeds, TITLE_WIDTH))
     else:
-        fig.suptitle(f"{title} ({seeds}; 95 % bands)")
+        fig.suptitle(line)
     save(fig, out, "fig9_curriculum")
     table.to_csv(out / "fig9_curriculum.csv", index=False)
     return table

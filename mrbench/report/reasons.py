@@ -123,9 +123,14 @@ def robots(exp: Experiment) -> Robots | None:
     cond = exp.paper(settings().paper_conditions[1])
     if cond is None or without is None:
         return None
-    plan = cond.trials[0].config["curriculum"]["stages"]
+    curriculum = cond.trials[0].config["curriculum"]
     spans = {
-        a: sum(int(s["steps"]) for s in plan if s["steps"] and stages.learns(s, a)) for a in order
+        a: sum(
+            stages.length(curriculum, s)
+            for s in curriculum["stages"]
+            if s["steps"] and stages.learns(s, a)
+        )
+        for a in order
     }
     if not all(spans.values()):
         return None

@@ -51,6 +51,14 @@ def _learning(cond: Condition, stage: str, robot: str) -> bool:
     return True
 
 
+def length(curriculum: dict, stage: dict) -> int | None:
+    """A stage's steps as the trial ran them: its fixed length times `curriculum.scale`
+    (as trial/curriculum.stages resolves it), None for the rest of train.steps."""
+    if not stage["steps"]:
+        return None
+    return round(int(stage["steps"]) * float(curriculum.get("scale", 1.0)))
+
+
 def learns(stage: dict, robot: str) -> bool:
     """Whether a curriculum stage (its config) trains the robot: `learning` null is all."""
     return stage["learning"] is None or robot in stage["learning"]

@@ -305,10 +305,14 @@ def verdicts(exp: Experiment, overtakes: pd.DataFrame) -> list[Verdict]:
             verdict_overtakes(overtakes),
             (PAPER_B, CRITERION_B),
         ),
-        (
-            "(c) the curriculum speeds learning up",
-            verdict_curriculum(with_c, without),
-            (PAPER_C, CRITERION_C),
+        *(
+            (
+                "(c) the curriculum speeds learning up"
+                + ("" if cond is with_c else f" (`{cond.name}`)"),
+                verdict_curriculum(cond, without),
+                (PAPER_C, CRITERION_C),
+            )
+            for cond in exp.curricula() or [None]
         ),
     ]
 
@@ -397,11 +401,12 @@ def write(
             f"{_fmt_steps(reach['multi_step'])} "
             f"three-robot steps, {_fmt_steps(reach['env_step'])} environment steps"
         )
-    with_c, without = exp.with_curriculum(), exp.without_curriculum()
-    if with_c and without:
+    without = exp.without_curriculum()
+    for with_c in exp.curricula() if without else []:
         comp = prob_improvement(final_scores(with_c), final_scores(without))
+        which = "" if with_c is exp.with_curriculum() else f" (`{with_c.name}`)"
         lines.append(
-            f"- P(curriculum > no curriculum) on final scores: {comp.probability:.2f} "
+            f"- P(curriculum > no curriculum){which} on final scores: {comp.probability:.2f} "
             f"(Mann–Whitney p = {comp.p_value:.3f})"
         )
         lines.append(f"- {_power(final_scores(with_c), final_scores(without))}")
@@ -652,13 +657,15 @@ def _variants_section(exp: Experiment) -> list[str]:
 
 
 def _stage_lengths(exp: Experiment) -> list[int]:
-    """The lengths of the curricula's fixed stages (10,000 alone, 6,000 frozen): the spans
-    of learning steps over which the conditions' learners are compared."""
+    """The lengths of the curricula's fixed stages as run (10,000 alone, 6,000 frozen, times
+    `curriculum.scale`): the spans of learning steps over which the conditions' learners
+    are compared."""
     return sorted(
         {
-            int(s["steps"])
+            stages.length(curriculum, s)
             for c in exp.conditions.values()
-            for s in c.trials[0].config["curriculum"]["stages"]
+            for curriculum in [c.trials[0].config["curriculum"]]
+            for s in curriculum["stages"]
             if s["steps"]
         }
     )
