@@ -10,7 +10,7 @@ import threading
 import time
 import traceback
 import uuid
-from typing import Any
+from typing import Any, Final
 
 import pandas as pd
 from omegaconf import DictConfig
@@ -33,6 +33,10 @@ from mrbench.store.runs import (
 from mrbench.trial import loop as trial_lib
 from mrbench.view.record import Recorder
 
+# Seconds a checkpoint written on SIGTERM may take: docker stop waits 10 s before SIGKILL,
+# SLURM's KillWait and Kubernetes' grace period 30 s.
+STOP_WRITE_S: Final = 10
+
 
 class StopAt(Exception):  # a planned stop, not an error
     """`run.stop_at` reached: the trial is checkpointed there, to resume later."""
@@ -53,6 +57,8 @@ class StoreHook(trial_lib.Hook):
         self.folder, self.cfg, self.progress, self.recorder = folder, cfg, progress, recorder
         self.probe = probe
         self.interrupt = Interrupt()  # `execute` makes it the SIGTERM and SIGINT handler
+        self.interrupt.defer = True  # a trial stops between steps, but in an evaluation
+        self.saved_at, self.write_s = 0, 0.0  # the newest checkpoint's step and its write
 
     def on_stage(self, trial: trial_lib.Trial) -> None:
         if self.recorder is not None and trial.stage_step == 0:  # not again on a resume
@@ -61,7 +67,6 @@ class StoreHook(trial_lib.Hook):
             )
 
     def on_step(self, trial: trial_lib.Trial, actions: dict, infos: dict) -> None:
-        self.interrupt.check()
         self.progress.update(trial.env_step)
         if self.probe is not None and trial.env_step % self.probe.every == 0:
             self.probe()
@@ -72,7 +77,11 @@ class StoreHook(trial_lib.Hook):
         if self.recorder is not None:
             self.recorder.on_window(trial.env_step, row)
 
+    def on_evaluate(self, trial: trial_lib.Trial) -> None:
+        self.interrupt.defer = False  # a signal now stops the trial at once, unsaved
+
     def on_eval(self, trial: trial_lib.Trial, rows: list, trace: Any) -> None:
+        self.interrupt.defer = True
         self.progress.evaluated()
         if trace is not None:
             self.folder.write_trace(trial.evaluations - 1, trace)
@@ -83,15 +92,45 @@ class StoreHook(trial_lib.Hook):
         stop = trial.env_step == self.cfg.run.stop_at
         if trial.env_step % self.cfg.run.checkpoint_every and not stop:
             return
+        self._save(trial)
+        if stop:
+            raise StopAt(trial.env_step)
+        if self.recorder is not None:
+            self.recorder.start(trial.env_step)
+
+    def on_step_end(self, trial: trial_lib.Trial) -> None:
+        """A signal noted during the step stops the trial here, checkpointed where the
+        write fits in the time a scheduler waits after SIGTERM (STOP_WRITE_S)."""
+        signum = self.interrupt.signum
+        if signum is None:
+            return
+        if self.saved_at == trial.env_step:
+            said = "its checkpoint is of this step"
+        elif self.write_s > STOP_WRITE_S:
+            said = (
+                f"no checkpoint written (the last took {self.write_s:.0f} s, more than the "
+                f"{STOP_WRITE_S} s a scheduler usually waits): it resumes from step "
+                f"{self.saved_at:,}"
+            )
+        else:
+            self._save(trial)
+            said = f"checkpoint written in {self.write_s:.1f} s"
+        print(
+            f"mrbench: {self.progress.name}: stopped by signal {signum} at step "
+            f"{trial.env_step:,}; {said}; the same command resumes it",
+            file=sys.stderr,
+        )
+        raise KeyboardInterrupt(f"signal {signum}")
+
+    def _save(self, trial: trial_lib.Trial) -> None:
+        """The checkpoint, the tables and meta.json's progress, timed."""
+        started = time.monotonic()
         if self.recorder is not None:
             self.recorder.close()  # the part up to here is on disk before the checkpoint is
         self.folder.save_checkpoint(trial.state_dict(), trial.env_step)
         self.folder.write_tables(trial.train_rows, trial.eval_rows)
         self.folder.write_meta(steps_done=trial.env_step, **self.peaks())
-        if stop:
-            raise StopAt(trial.env_step)
-        if self.recorder is not None:
-            self.recorder.start(trial.env_step)
+        self.saved_at, self.write_s = trial.env_step, time.monotonic() - started
 
     def peaks(self) -> dict[str, Any]:
         """meta.json's record of the matmul peak sampled during the trial (`run.peak_every`):
@@ -166,6 +205,7 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
                     recorder.start((state or {}).get("env_step", 0))
                 probe = _probe(cfg, folder.meta() if state else {}, precision)
                 hook = StoreHook(folder, cfg, progress, recorder, probe)
+                hook.saved_at = (state or {}).get("env_step", 0)
                 main_thread = threading.current_thread() is threading.main_thread()
                 signums = (signal.SIGTERM, signal.SIGINT) if main_thread else ()
                 previous = handle(signums, hook.interrupt)
@@ -196,6 +236,9 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
             if recorder is not None:
                 recorder.finish()
             folder.write_meta(status="complete", ended=now(), steps_done=total, **hook.peaks())
+            if hook.interrupt.signum is not None:  # it came after the last step: stop the run
+                leave_if_a_worker(hook.interrupt.signum)
+                raise KeyboardInterrupt(f"signal {hook.interrupt.signum}")
             return _summary(
                 folder, result | {"status": "complete", "wall_s": time.monotonic() - started}
             )

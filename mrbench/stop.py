@@ -1,9 +1,10 @@
 """How a run stops on a signal: a trial marks itself interrupted, and no process trains on.
 
-SIGTERM (`kill`, a scheduler) and Ctrl-C end the trials that are running, each writing
-`interrupted` into its meta.json so `mrbench ls` shows it and a second run resumes it from
-its last checkpoint. `mrbench run` passes SIGTERM to the worker processes of its sweep;
-a worker whose trial was stopped leaves rather than take the sweep's next trial.
+SIGTERM (`kill`, a scheduler) and Ctrl-C end the trials that are running at the end of
+their step, each writing a checkpoint of that step (job.py, STOP_WRITE_S) and `interrupted`
+into its meta.json, so `mrbench ls` shows it and a second run resumes it from there.
+`mrbench run` passes SIGTERM to the worker processes of its sweep; a worker whose trial was
+stopped leaves rather than take the sweep's next trial.
 """
 
 from __future__ import annotations
@@ -20,8 +21,10 @@ COMMAND_PID = "MRBENCH_COMMAND_PID"  # `mrbench run` sets it: which process is t
 
 
 class Interrupt:
-    """SIGTERM or SIGINT during a trial: KeyboardInterrupt at once, and again at the trial's
-    next step where the first one was lost.
+    """SIGTERM or SIGINT during a trial. Between steps (`defer`) it is noted, and the trial
+    stops at the end of its step, where its state is whole and can be checkpointed; during
+    an evaluation, which the state holds only once it has ended, KeyboardInterrupt comes at
+    once, and at the step's end where that one was lost.
 
     A handler runs wherever the main thread is, and an exception raised inside a finalizer
     is printed ("Exception ignored in …") and dropped. rerun's `RecordingStream.__del__`
@@ -33,17 +36,14 @@ class Interrupt:
 
     def __init__(self) -> None:
         self.signum: int | None = None
+        self.defer = False  # the trial stops at its step's end (StoreHook sets it)
 
     def __call__(self, signum: int, frame: Any) -> None:
         if self.signum is not None:  # a second one (a group's and its parent's): stopping
             return  # already, and raising now could cut the write of "interrupted"
         self.signum = signum
-        raise KeyboardInterrupt(f"signal {signum}")
-
-    def check(self) -> None:
-        """Raise where a signal came and its exception did not reach the trial."""
-        if self.signum is not None:
-            raise KeyboardInterrupt(f"signal {self.signum}")
+        if not self.defer:
+            raise KeyboardInterrupt(f"signal {signum}")
 
 
 def handle(signums: tuple[int, ...], handler: Any) -> dict[int, Any]:
@@ -62,12 +62,23 @@ def leave_if_a_worker(signum: int | None) -> None:
     """A launcher's worker process (joblib's, not `mrbench run`'s own) whose trial a signal
     stopped exits here. Otherwise it hands the interrupt back and takes the sweep's next
     trial: measured, after SIGTERM to the whole group or to `mrbench run` alone, a worker
-    trained the next trial on, orphaned, minutes after its parent had gone."""
+    trained the next trial on, orphaned, minutes after its parent had gone.
+
+    It leaves only once its sibling workers have stopped too (they ignore the signal from
+    then on, or are gone), for at most SIBLINGS_S: loky SIGKILLs the other workers as soon
+    as one exits, and a sibling still ending its step would lose its checkpoint."""
     if signum is None or os.environ.get(COMMAND_PID, str(os.getpid())) == str(os.getpid()):
         return
+    signal.signal(signum, signal.SIG_IGN)  # stopped: what the siblings wait for
+    deadline = time.monotonic() + SIBLINGS_S
+    while time.monotonic() < deadline and _children(os.getppid(), signum, but=os.getpid()):
+        time.sleep(0.05)
     sys.stdout.flush()
     sys.stderr.flush()
     os._exit(128 + signum)
+
+
+SIBLINGS_S = 30  # a step and its checkpoint: under 2 s at the paper's sizes
 
 
 def stop_with_the_workers(signum: int, frame: object) -> None:
@@ -75,7 +86,7 @@ def stop_with_the_workers(signum: int, frame: object) -> None:
     wait until they have marked their trials interrupted and gone, then stop as Ctrl-C
     stops it. Without it the workers trained on, orphaned (`leave_if_a_worker`)."""
     signal.signal(signum, signal.SIG_IGN)  # once: a scheduler may send it to every process
-    children = _children(signum)
+    children = _children(os.getpid(), signum)
     for pid in children:
         with contextlib.suppress(ProcessLookupError):
             os.kill(pid, signum)
@@ -85,13 +96,15 @@ def stop_with_the_workers(signum: int, frame: object) -> None:
     raise KeyboardInterrupt(f"signal {signum}")
 
 
-def _children(signum: int) -> list[int]:
-    """This process's child processes that do not ignore `signum` (Linux's /proc; none
-    found elsewhere): the resource trackers of joblib and multiprocessing ignore SIGTERM."""
-    me, found = str(os.getpid()), []
+def _children(parent: int, signum: int, but: int | None = None) -> list[int]:
+    """The living child processes of `parent` (other than `but`) that do not ignore
+    `signum` (Linux's /proc; none found elsewhere): the resource trackers of joblib and
+    multiprocessing ignore SIGTERM, and so does a worker that has stopped."""
+    found = []
     for proc in Path("/proc").glob("[0-9]*"):
         with contextlib.suppress(OSError, IndexError, ValueError):
-            if _stat(proc)[1] != me:
+            state, ppid = _stat(proc)[:2]
+            if ppid != str(parent) or proc.name == str(but) or state == "Z":
                 continue
             status = (proc / "status").read_text()
             ignored = int(status.split("SigIgn:")[1].split()[0], 16)

@@ -329,18 +329,17 @@ def test_sigterm_to_a_sweep_stops_its_running_trials_and_leaves_no_worker_traini
     assert len(pids) == 2 and not [pid for pid in pids if _alive(pid)]  # both workers gone
 
 
-def test_a_sigterm_whose_exception_a_finalizer_dropped_still_stops_the_trial(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+def _signalled_at(
+    monkeypatch: pytest.MonkeyPatch, where: str, step: int, in_a_finalizer: bool = False
 ) -> None:
-    # rerun's RecordingStream.__del__ flushes: a handler that runs inside it raises into a
-    # finalizer, where Python drops the exception; the trial must stop at its next step
-    from mrbench.job import execute
+    """SIGTERM to this process in `Progress.update` at `step` (during the step), or in
+    `Evaluator.run` at its `step`-th call; `in_a_finalizer`: from a `__del__`, where an
+    exception the handler raises is dropped (rerun's RecordingStream flushes in one)."""
     from mrbench.stop import COMMAND_PID
     from mrbench.store.progress import Progress
+    from mrbench.trial.evaluate import Evaluator
 
     monkeypatch.delenv(COMMAND_PID, raising=False)  # this process is the command, no worker
-    dropped: list[type[BaseException]] = []
-    monkeypatch.setattr(sys, "unraisablehook", lambda u: dropped.append(u.exc_type))
 
     class SignalledInItsFinalizer:
         def __del__(self) -> None:
@@ -348,21 +347,70 @@ def test_a_sigterm_whose_exception_a_finalizer_dropped_still_stops_the_trial(
             for _ in range(1000):  # a backward jump, where CPython runs a pending handler
                 pass
 
-    update = Progress.update
-
-    def update_and_signal_at_step_5(self: Progress, step: int) -> None:
-        if step == 5:
+    def signal_now() -> None:
+        if in_a_finalizer:
             SignalledInItsFinalizer()  # dropped at once: its finalizer runs here
-        update(self, step)
+        else:
+            os.kill(os.getpid(), signal.SIGTERM)
 
-    monkeypatch.setattr(Progress, "update", update_and_signal_at_step_5)
-    cfg = compose([*TINY, f"run.dir={tmp_path}"])
+    cls, name = (Progress, "update") if where == "step" else (Evaluator, "run")
+    original, calls = getattr(cls, name), []
+
+    def patched(self: object, *args: object, **kwargs: object) -> object:
+        calls.append(1)
+        if (args[0] if where == "step" else len(calls)) == step:
+            signal_now()
+        return original(self, *args, **kwargs)
+
+    monkeypatch.setattr(cls, name, patched)
+
+
+def test_a_sigterm_stops_the_trial_at_its_steps_end_with_a_checkpoint_it_resumes_from(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capfd: pytest.CaptureFixture
+) -> None:
+    # must catch: no checkpoint on the signal (the resume starts at the last periodic one,
+    # step 10), a checkpoint without the window so far (the resumed train.csv differs),
+    # and a handler that raises mid-step into a finalizer that drops it (the trial trains on)
+    from mrbench.job import execute
+
+    def run(where: str) -> dict:
+        return execute(compose([*TINY, f"run.dir={tmp_path / where}"]), [])
+
+    whole = run("whole")
+    _signalled_at(monkeypatch, "step", 15, in_a_finalizer=True)
+    dropped: list[type[BaseException]] = []
+    monkeypatch.setattr(sys, "unraisablehook", lambda u: dropped.append(u.exc_type))
     with pytest.raises(KeyboardInterrupt):
-        execute(cfg, [])
-    assert dropped == [KeyboardInterrupt]  # the handler's own exception was lost
-    (folder,) = tmp_path.glob("tiny/*/seed=0")
+        run("stopped")
+    assert dropped == []  # noted, not raised inside the step
+    (folder,) = (tmp_path / "stopped").glob("tiny/*/seed=0")
     assert TrialFolder(folder).meta()["status"] == "interrupted"
+    assert TrialFolder(folder).resume_step() == 15  # not 10: a checkpoint of the step
+    assert "stopped by signal 15 at step 15; checkpoint written in" in capfd.readouterr().err
     assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL  # put back
+    monkeypatch.undo()
+    resumed = run("stopped")
+    assert resumed["status"] == "complete", resumed
+    assert csvs(folder) == csvs(Path(whole["trial"]))
+
+
+def test_a_sigterm_during_an_evaluation_stops_it_at_once_even_if_a_finalizer_drops_it(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # an evaluation is in the state only once it has ended: it stops at once, and resumes
+    # from the checkpoint before it; a lost exception stops the trial at the step's end
+    from mrbench.job import execute
+
+    for finalizer in (False, True):
+        with monkeypatch.context() as patch:
+            _signalled_at(patch, "evaluation", 2, in_a_finalizer=finalizer)  # at step 40
+            patch.setattr(sys, "unraisablehook", lambda u: None)
+            with pytest.raises(KeyboardInterrupt):
+                execute(compose([*TINY, f"run.dir={tmp_path / str(finalizer)}"]), [])
+        (folder,) = (tmp_path / str(finalizer)).glob("tiny/*/seed=0")
+        assert TrialFolder(folder).meta()["status"] == "interrupted"
+        # at once: the checkpoint of step 30; dropped: the evaluation ends, then step 40's
+        assert TrialFolder(folder).resume_step() == (40 if finalizer else 30)
 
 
 def test_a_complete_trial_with_an_unreadable_meta_is_refused_not_retrained(

@@ -138,12 +138,13 @@ def _random_policy_steps() -> float:
 
 
 class _Snapshot(trial.Hook):
-    """Keeps a serialised copy of the state at one checkpoint, as a run folder would."""
+    """Keeps a serialised copy of the state at the end of one step, as a run folder would
+    at a checkpoint (a window's end) or on a signal (any step)."""
 
     def __init__(self, at: int) -> None:
         self.at, self.state = at, None
 
-    def on_checkpoint(self, t: trial.Trial) -> None:
+    def on_step_end(self, t: trial.Trial) -> None:
         if t.env_step == self.at:
             buffer = io.BytesIO()
             torch.save(to_tensors(t.state_dict()), buffer)
@@ -154,6 +155,8 @@ class _Snapshot(trial.Hook):
     ("at", "curriculum"),
     [
         (30, "slow_first"),  # mid-stage
+        (25, "slow_first"),  # mid-window (a signal's checkpoint): the window so far is kept
+        (15, "slow_first"),  # mid-window in stage 1
         (20, "slow_first"),  # at a stage's end
         (20, "slow_first_best"),  # the best network is kept in the checkpoint, frozen after
         (20, "slow_first_eps"),  # stage 3's ε restart comes after the resume

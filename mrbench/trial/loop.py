@@ -50,8 +50,14 @@ class Hook:
     def on_eval(self, trial: Trial, rows: list[dict[str, Any]], trace: Trace | None) -> None:
         """`trace` holds every step of the runs for the traced evaluations, else None."""
 
+    def on_evaluate(self, trial: Trial) -> None:
+        """Before an evaluation, which the state holds only once it has ended."""
+
     def on_checkpoint(self, trial: Trial) -> None:
         """After a step that ends a window (and its evaluation): a safe point to save."""
+
+    def on_step_end(self, trial: Trial) -> None:
+        """After each step and all it triggers: the state is whole, a point to stop at."""
 
 
 @dataclass
@@ -76,6 +82,7 @@ class Trial:
     infos: dict[str, dict] = field(default_factory=dict)
     overtakes: Overtakes | None = None
     starts: dict[str, bool] = field(default_factory=dict)  # the next transition begins an episode
+    window: Window | None = None  # the training window so far
     # curriculum.hand_over=best: each learning robot's best evaluation {"score", "q"} so far
     best: dict[str, dict[str, Any]] = field(default_factory=dict)
 
@@ -84,7 +91,7 @@ class Trial:
         return self.plan[min(self.stage_index, len(self.plan) - 1)]
 
     def state_dict(self) -> dict[str, Any]:
-        """Everything but the config; taken between steps, when the window is empty."""
+        """Everything but the config; taken between steps (`on_step`, `on_checkpoint`)."""
         state: dict[str, Any] = {
             "stage_index": self.stage_index,
             "stage_step": self.stage_step,
@@ -106,6 +113,7 @@ class Trial:
                 "infos": self.infos,
                 "overtakes": self.overtakes.state_dict(),
                 "starts": self.starts,
+                "window": None if self.window is None else self.window.state_dict(),
             }
         return state
 
@@ -177,7 +185,9 @@ def _run_stage(trial: Trial, hook: Hook, resume: dict[str, Any] | None) -> None:
         trial.overtakes.load_state_dict(resume["overtakes"])
         trial.obs, trial.infos = resume["obs"], resume["infos"]
         trial.starts = dict(resume["starts"])
-    window = Window(stage.present)
+    window = trial.window = Window(stage.present)
+    if resume is not None and resume.get("window"):  # checkpoints at a window's end: none
+        window.load_state_dict(resume["window"])
     group = together(cfg, [learners[a] for a in stage.learning])
     # read once: an OmegaConf lookup costs ≈ 10 µs, and the loop needs these at every step
     every_window, warmup = int(cfg.train.window), int(cfg.agent.warmup)
@@ -211,11 +221,12 @@ def _run_stage(trial: Trial, hook: Hook, resume: dict[str, Any] | None) -> None:
             window_done = trial.env_step % every_window == 0
             if window_done:
                 _close_window(trial, window, hook)
-                window = Window(stage.present)
+                window = trial.window = Window(stage.present)
             if trial.env_step >= warmup and trial.env_step % eval_every == 0:
                 _evaluate(trial, evaluator, hook)
             if window_done:
                 hook.on_checkpoint(trial)
+            hook.on_step_end(trial)
 
         if window.steps:
             _close_window(trial, window, hook)
@@ -224,7 +235,7 @@ def _run_stage(trial: Trial, hook: Hook, resume: dict[str, Any] | None) -> None:
     finally:
         trial.env.close()
         evaluator.close()
-        trial.env, trial.overtakes = None, None
+        trial.env, trial.overtakes, trial.window = None, None, None
 
 
 def _hand_over(trial: Trial) -> None:
@@ -276,6 +287,7 @@ def _close_window(trial: Trial, window: Window, hook: Hook) -> None:
 
 def _evaluate(trial: Trial, evaluator: Evaluator, hook: Hook) -> None:
     k = trial.evaluations
+    hook.on_evaluate(trial)
     runs, trace = evaluator.run(k, trial.learners, trace=k in trial.traced)
     rows = [{"eval": k, **_context(trial), **r} for r in runs]
     if trial.cfg.curriculum.hand_over == "best":

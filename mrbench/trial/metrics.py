@@ -199,6 +199,25 @@ class Window:
                 self.losses[a].append(losses[a])
         self.overtakes += overtakes
 
+    def state_dict(self) -> dict[str, Any]:
+        """The window so far, as plain numbers (a checkpoint between two window ends)."""
+        return {
+            "agents": list(self.agents),
+            "steps": self.steps,
+            "wall": dict(self.wall),
+            "robot": dict(self.robot),
+            "made": dict(self.made),
+            "contacts": self.contacts,
+            "reward": {a: float(v) for a, v in self.reward.items()},
+            "progress": {a: float(v) for a, v in self.progress.items()},
+            "losses": {a: [float(x) for x in v] for a, v in self.losses.items()},
+            "overtakes": self.overtakes,
+        }
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        for key, value in state.items():
+            setattr(self, key, value)
+
     def row(self, **context: Any) -> dict[str, Any]:
         """One row of train.csv; `context` adds the step counters and stage."""
         row: dict[str, Any] = dict(context)
