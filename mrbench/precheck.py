@@ -9,6 +9,7 @@ Hydra will launch. Light on purpose: no torch, no simulator, no recorder.
 from __future__ import annotations
 
 import argparse
+import importlib.resources
 import os
 import tempfile
 from pathlib import Path
@@ -84,16 +85,38 @@ def _with_search_path(overrides: list[str], folder: Path) -> list[str]:
 
 
 def _check_search_path(overrides: list[str]) -> None:
-    """Each `file://` folder of a `hydra.searchpath=[…]` override exists (Hydra itself only
-    warns, and trains with the defaults)."""
+    """Each entry of a `hydra.searchpath=[…]` override is there: a `file://` (or plain)
+    folder, a `pkg://` importable package (Hydra itself only warns, and trains with the
+    defaults)."""
     for item in overrides:
         key, sep, value = item.partition("=")
         if key.lstrip("+") != "hydra.searchpath" or not sep:
             continue
         for entry in value.strip().strip("[]").split(","):
             entry = entry.strip().strip("'\"")
-            if entry.startswith("file://") and not Path(entry[7:]).expanduser().is_dir():
+            scheme, colon, where = entry.partition("://")
+            if not colon:
+                scheme, where = "file", entry
+            if scheme == "file" and not Path(where).expanduser().is_dir():
                 raise ConfigError(f"hydra.searchpath: {entry}: no such folder")
+            if scheme == "pkg" and not _package(where):
+                raise ConfigError(
+                    f"hydra.searchpath: {entry}: no such package (importable, with an __init__.py)"
+                )
+            if scheme not in ("file", "pkg"):
+                raise ConfigError(
+                    f"hydra.searchpath: {entry}: allowed: file://FOLDER or pkg://PACKAGE"
+                )
+
+
+def _package(name: str) -> bool:
+    """Whether `name` is a package Hydra can search: importable, with an `__init__.py`
+    (Hydra's own test, importlib_resources_config_source.py)."""
+    try:
+        files = importlib.resources.files(name.replace("/", ".").rstrip("."))
+        return any(f.name == "__init__.py" and f.is_file() for f in files.iterdir())
+    except (ImportError, ValueError, TypeError, OSError):
+        return False
 
 
 def _flags(parser: argparse.ArgumentParser) -> list[str]:

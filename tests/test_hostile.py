@@ -241,6 +241,10 @@ def test_report_settings_can_be_set_and_bad_ones_are_refused(
         ("run.dir=/tmp/ラン_ü", """quote it: 'run.dir="/tmp/ラン_ü"'"""),
         ("run.dir=/tmp/a=b", """quote it: 'run.dir="/tmp/a=b"'"""),
         ("hydra.searchpath=[file:///nope]", "hydra.searchpath: file:///nope: no such folder"),
+        ("hydra.searchpath=[/nope]", "hydra.searchpath: /nope: no such folder"),
+        ("hydra.searchpath=[pkg://nope.conf]", "pkg://nope.conf: no such package"),
+        ("hydra.searchpath=[pkg://mrbench.conf]", "pkg://mrbench.conf: no such package"),
+        ("hydra.searchpath=[s3://bucket]", "allowed: file://FOLDER or pkg://PACKAGE"),
     ],
 )
 def test_an_override_hydra_misreads_is_refused_saying_what_to_type(arg: str, said: str) -> None:
