@@ -549,6 +549,21 @@ def test_conditions_are_labelled_and_coloured_by_what_differs(store: Path, tmp_p
     assert set(fig9["condition"]) == set(labels.values())
 
 
+def test_a_short_window_counts_at_its_rate_per_whole_window(tmp_path: Path) -> None:
+    # must catch: a stage's short last window (its length not a multiple of train.window)
+    # averaged as if whole, so it reads as fewer collisions (verdict (a), Fig. 6)
+    from mrbench.report import collisions, figures
+
+    folder = make_trial(tmp_path, "curriculum=none", 0, [10, 4, 2, 1], [2, 0, 0, 1], [50] * 4)
+    train = pd.read_csv(folder / "train.csv")
+    train["steps"] = [500, 500, 500, 100]  # train.window=500: the last is a fifth of one
+    train.to_csv(folder / "train.csv", index=False)
+    cond = load([tmp_path])["exp"].conditions["curriculum=none"]
+    assert collisions.by_third(cond.trials[0], "wall").tolist() == [7.0, 2.0, 5.0]
+    assert figures.fig6_table(cond)["wall_mean"].tolist() == [10.0, 4.0, 2.0, 5.0]
+    assert figures.fig6_table(cond)["robot_mean"].tolist() == [1.0, 0.0, 0.0, 2.5]  # robot / 2
+
+
 def test_a_users_own_curriculum_is_coloured_labelled_sized_and_tested(
     store: Path, tmp_path: Path
 ) -> None:

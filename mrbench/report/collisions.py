@@ -51,9 +51,26 @@ def three_robot(trial: TrialData) -> pd.DataFrame:
     return train[full]
 
 
+def per_window(trial: TrialData) -> pd.DataFrame:
+    """`three_robot`'s rows with each count scaled to a whole window of train.window steps:
+    a stage whose length is not a multiple of it ends in a short window (the toy
+    experiments' do), which would otherwise count as a window with fewer collisions.
+    Whole windows keep their counts exactly (x · w / w)."""
+    rows = three_robot(trial)
+    if "steps" not in rows:
+        return rows  # the window's length was not stored: whole windows
+    window = float(trial.config["train"]["window"])
+    scale = window / rows["steps"].astype(float)
+    for column in rows.columns:
+        if column in ("wall", "robot", "contacts") or column.startswith(("wall_", "robot_")):
+            rows[column] = rows[column].astype(float) * scale
+    return rows
+
+
 def by_third(trial: TrialData, column: str) -> np.ndarray:
-    """The mean per window of `column` in each third of three-robot training. (3,)."""
-    rows = three_robot(trial)[column].to_numpy(dtype=np.float64)
+    """The mean per window of `column` in each third of three-robot training (short
+    windows scaled to whole ones, `per_window`). (3,)."""
+    rows = per_window(trial)[column].to_numpy(dtype=np.float64)
     return np.array([part.mean() for part in np.array_split(rows, len(PHASES))])
 
 

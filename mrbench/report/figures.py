@@ -101,7 +101,7 @@ def _band_frame(wide: pd.DataFrame, prefix: str) -> pd.DataFrame:
 def fig6_table(cond: Condition) -> pd.DataFrame:
     """Fig. 6's numbers: wall collisions and robot–robot contacts per three-robot training
     window, mean over seeds with 95 % bands, indexed by training step."""
-    rows = {t.seed: collisions.three_robot(t).groupby("multi_step") for t in cond.trials}
+    rows = {t.seed: collisions.per_window(t).groupby("multi_step") for t in cond.trials}
     wall = pd.concat([g["wall"].mean().rename(s) for s, g in rows.items()], axis=1, join="inner")
     robot = pd.concat(
         [g["contacts"].mean().rename(s) for s, g in rows.items()], axis=1, join="inner"
