@@ -236,9 +236,10 @@ class World:
 
     def _clockwise_turn(self, i: int) -> float:
         """The rotation, a nonzero multiple of `rotate_deg` (the smallest on a tie), whose
-        image would show the island's walls more on its right half than on its left and the
-        most road: heading clockwise, the island lies to the right (§4.1). Where no
-        rotation shows the island on the right, the one that shows it most so. Never 0:
+        image would show the island's walls on its right half and none on its left, with the
+        most road in its upper half: heading clockwise, the island lies to the right (§4.1).
+        Where no rotation does, the one whose right half shows the most island more than its
+        left. Never 0:
         §4.1's restart "rotates in clockwise or in counter-clockwise", and keeping the
         heading where the back-up is blocked repeats the same collision every step. A turn
         whose image's bottom row shows a wall where the body drives next (`self.ahead`,

@@ -18,7 +18,7 @@ replay_capacity: 100000   # §4.1
 precision: auto
 update_together: auto     # one batched update of all learning robots (mrbench/learn/group.py): auto = on CUDA
 warmup: 500               # §4.1: a robot's first learning steps only collect experience
-epsilon:                  # §4.1: linear, per robot, counted from the step it starts learning
+epsilon:                  # §4.1: linear, per robot, over its own learning steps from its first (warm-up included)
   start: 0.1
   end: 0.0
   steps: 12500
