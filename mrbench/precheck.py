@@ -2,7 +2,7 @@
 checked, so bad input is one line and exit code 2 before anything is written under runs/.
 
 The command line is read by Hydra's own argument parser and its sweeps are expanded by
-Hydra's own basic sweeper (`BasicSweeper.split_arguments`), so the check sees the jobs
+Hydra's own basic sweeper (`hydra_internals.sweep_jobs`), so the check sees the jobs
 Hydra will launch. Light on purpose: no torch, no simulator, no recorder.
 """
 
@@ -15,13 +15,12 @@ import tempfile
 from pathlib import Path
 from typing import Any, NamedTuple
 
-from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
-from hydra._internal.utils import get_args_parser
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.types import RunMode
 
 from mrbench.config import compose
 from mrbench.errors import ConfigError
+from mrbench.hydra_internals import args_parser, sweep_jobs
 from mrbench.store.runs import MetaError, TrialFolder, trial_dir
 
 
@@ -34,9 +33,9 @@ class Args(NamedTuple):
 
 
 def split_args(args: list[str]) -> Args:
-    """Parse with Hydra's parser (`hydra._internal.utils.get_args_parser`, what `@hydra.main`
+    """Parse with Hydra's parser (`hydra_internals.args_parser`, what `@hydra.main`
     uses); an unknown flag is a ConfigError naming it, not a misread override."""
-    parser = get_args_parser()
+    parser = args_parser()
     parser.exit_on_error = False
     try:
         ns, unknown = parser.parse_known_intermixed_args(args)
@@ -60,7 +59,7 @@ def split_args(args: list[str]) -> Args:
 def hydra_order(args: list[str]) -> list[str]:
     """`args` with Hydra's flags first and the overrides after them: `@hydra.main`'s parser
     takes overrides only in one run (`A --config-dir D B` would leave B unrecognised)."""
-    parser = get_args_parser()
+    parser = args_parser()
     parser.exit_on_error = False
     ns, _ = parser.parse_known_intermixed_args(args)
     overrides = list(ns.overrides)
@@ -135,7 +134,7 @@ def expand(overrides: list[str], multirun: bool) -> list[list[str]]:
         return [overrides]
     params = head.hydra.sweeper.params or {}
     items = [f"{k}={v}" for k, v in params.items()] + overrides  # as BasicSweeper joins them
-    (jobs,) = BasicSweeper.split_arguments(parser.parse_overrides(items), None)
+    jobs = sweep_jobs(parser.parse_overrides(items))
     return [list(job) for job in jobs]
 
 

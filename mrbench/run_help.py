@@ -14,11 +14,10 @@ from __future__ import annotations
 import string
 
 from hydra import compose, initialize_config_dir
-from hydra._internal.hydra import Hydra
-from hydra._internal.utils import get_args_parser
 from omegaconf import OmegaConf, flag_override
 
 from mrbench.config import CONF_DIR
+from mrbench.hydra_internals import args_parser, flags_help
 from mrbench.precheck import first_job
 
 FILLED = frozenset({"FLAGS_HELP", "CONFIG"})  # the template's $-names this module fills
@@ -27,7 +26,7 @@ FILLED = frozenset({"FLAGS_HELP", "CONFIG"})  # the template's $-names this modu
 def run_help(args: list[str]) -> str | None:
     """The text `@hydra.main`'s `--help` prints for `mrbench run ARGS`; None where ARGS do
     not ask for the app's help or Hydra's own `app_help` must answer it."""
-    parser = get_args_parser()
+    parser = args_parser()
     ns, unknown = parser.parse_known_intermixed_args(args)
     if not ns.help or unknown or ns.config_path or ns.config_dir or ns.config_name:
         return None
@@ -43,7 +42,7 @@ def run_help(args: list[str]) -> str | None:
         with flag_override(cfg, ["struct", "readonly"], [False, False]):
             del cfg["hydra"]  # Hydra's get_sanitized_cfg(cfg, "job")
         return template.substitute(
-            FLAGS_HELP=Hydra.format_args_help(parser),
+            FLAGS_HELP=flags_help(parser),
             CONFIG=OmegaConf.to_yaml(cfg, resolve=ns.resolve),
         )
     except Exception:
