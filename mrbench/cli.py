@@ -226,8 +226,8 @@ def retest(
     evals: Annotated[int, typer.Option(help="evaluations (of train.eval_runs test runs)")] = 10,
 ) -> None:
     """Test each complete trial's final networks again under OVERRIDES, into retest/."""
-    from mrbench.trial.retest import NetworksError, retest_config, trained_trials, write_retest
-    from mrbench.trial.retest import retest as run_retest
+    from mrbench.retest import NetworksError, retest_config, trained_trials, write_retest
+    from mrbench.retest import retest as run_retest
 
     overrides = overrides or []
     failed = []

@@ -15,9 +15,9 @@ from typing import Any, Final
 import pandas as pd
 from omegaconf import DictConfig
 
-from mrbench.bench.peak import PeakProbe, peak_dtypes
 from mrbench.config import ConfigError
 from mrbench.machine import choose_precision, cpu_info
+from mrbench.machine.peak import PeakProbe, peak_dtypes
 from mrbench.stop import Interrupt, handle, leave_if_a_worker
 from mrbench.store.code import CodeMismatch
 from mrbench.store.progress import Progress

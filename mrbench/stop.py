@@ -14,8 +14,9 @@ import os
 import signal
 import sys
 import time
-from pathlib import Path
 from typing import Any
+
+from mrbench.machine.procs import alive, children
 
 COMMAND_PID = "MRBENCH_COMMAND_PID"  # `mrbench run` sets it: which process is the command
 
@@ -71,7 +72,7 @@ def leave_if_a_worker(signum: int | None) -> None:
         return
     signal.signal(signum, signal.SIG_IGN)  # stopped: what the siblings wait for
     deadline = time.monotonic() + SIBLINGS_S
-    while time.monotonic() < deadline and _children(os.getppid(), signum, but=os.getpid()):
+    while time.monotonic() < deadline and children(os.getppid(), signum, but=os.getpid()):
         time.sleep(0.05)
     sys.stdout.flush()
     sys.stderr.flush()
@@ -86,41 +87,11 @@ def stop_with_the_workers(signum: int, frame: object) -> None:
     wait until they have marked their trials interrupted and gone, then stop as Ctrl-C
     stops it. Without it the workers trained on, orphaned (`leave_if_a_worker`)."""
     signal.signal(signum, signal.SIG_IGN)  # once: a scheduler may send it to every process
-    children = _children(os.getpid(), signum)
-    for pid in children:
+    workers = children(os.getpid(), signum)
+    for pid in workers:
         with contextlib.suppress(ProcessLookupError):
             os.kill(pid, signum)
     deadline = time.monotonic() + 30
-    while time.monotonic() < deadline and any(alive(pid) for pid in children):
+    while time.monotonic() < deadline and any(alive(pid) for pid in workers):
         time.sleep(0.05)
     raise KeyboardInterrupt(f"signal {signum}")
-
-
-def _children(parent: int, signum: int, but: int | None = None) -> list[int]:
-    """The living child processes of `parent` (other than `but`) that do not ignore
-    `signum` (Linux's /proc; none found elsewhere): the resource trackers of joblib and
-    multiprocessing ignore SIGTERM, and so does a worker that has stopped."""
-    found = []
-    for proc in Path("/proc").glob("[0-9]*"):
-        with contextlib.suppress(OSError, IndexError, ValueError):
-            state, ppid = _stat(proc)[:2]
-            if ppid != str(parent) or proc.name == str(but) or state == "Z":
-                continue
-            status = (proc / "status").read_text()
-            ignored = int(status.split("SigIgn:")[1].split()[0], 16)
-            if not ignored >> (signum - 1) & 1:
-                found.append(int(proc.name))
-    return found
-
-
-def alive(pid: int) -> bool:
-    """Running, not a zombie waiting to be reaped."""
-    try:
-        return _stat(Path(f"/proc/{pid}"))[0] != "Z"
-    except (OSError, IndexError):
-        return False
-
-
-def _stat(proc: Path) -> list[str]:
-    """/proc/PID/stat's fields after "(comm)": state, parent's pid, …"""
-    return (proc / "stat").read_text().rsplit(")", 1)[1].split()

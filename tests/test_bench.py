@@ -248,7 +248,7 @@ def test_the_peak_is_the_best_the_bench_saw() -> None:
 def test_the_peak_probe_takes_the_harmonic_mean_of_its_samples() -> None:
     import torch
 
-    from mrbench.bench.peak import PeakProbe
+    from mrbench.machine.peak import PeakProbe
 
     probe = PeakProbe({"fp32": torch.float32})
     probe()

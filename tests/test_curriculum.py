@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from mrbench.config import ConfigError, compose
-from mrbench.trial.curriculum import stages
+from mrbench.config.curriculum import stages
 
 AGENTS = ["slow", "fast_1", "fast_2"]
 

@@ -157,3 +157,15 @@ def test_restarting_epsilon_starts_the_schedule_again_and_survives_a_checkpoint(
     del state["epsilon_from"]  # a checkpoint written before the key existed
     fresh.load_state_dict(state)
     assert fresh.epsilon == 0.0  # 16,250 steps since the start: the schedule is over
+
+
+def test_a_collision_shares_its_reward_over_the_papers_five_steps_back() -> None:
+    # eq. 4 where the learner calls it, with the paper's K = 5 and β = 0.7 from the config
+    # (§4.1): must catch the call made with K − 1 or K + 1, another β, or not made at all
+    agent = _agent()
+    rng = np.random.default_rng(2)
+    for step in range(8):
+        agent.remember(_obs(rng)[0], 2, 10.0, done=False, start=step == 0)
+    agent.remember(_obs(rng)[0], 0, -20.0, done=True, start=False)
+    shared = [10.0 - 20.0 * 0.7**i for i in (5, 4, 3, 2, 1)]  # steps 3..7, then the collision
+    assert agent.replay.rewards[:9].tolist() == pytest.approx([10.0] * 3 + shared + [-20.0])

@@ -1,4 +1,5 @@
-"""The package's layers: no import cycle, hidden or not (imports inside functions count)."""
+"""The package's layers: every import points down `LAYERS`, and there is no import cycle,
+hidden or not (imports inside functions count)."""
 
 from __future__ import annotations
 
@@ -8,6 +9,23 @@ from pathlib import Path
 import mrbench
 
 ROOT = Path(mrbench.__file__).parent
+
+# The package's layers, lowest first: a module imports only from its own layer or below.
+# Each entry is a top-level module or folder of mrbench/ (docs/usage.md's code map).
+LAYERS: list[set[str]] = [
+    {"errors", "machine", "hydra_internals"},  # the machine: CPU, matmul peak, processes
+    {"sim"},  # the pybullet world, its camera and arena
+    {"config"},  # the typed config and the curriculum's stages
+    {"env"},  # the PettingZoo environment
+    {"learn"},  # one robot's DQN
+    {"trial"},  # one trial's loop, evaluation, metrics
+    {"store"},  # run folders: tables, checkpoints, meta.json, archives
+    {"view"},  # recordings, pictures, videos
+    {"report"},  # reports over trials
+    {"precheck", "run_help", "stop", "job", "app", "retest"},  # the run and retest commands
+    {"bench"},  # the benchmark, which runs trials and projects experiments
+    {"cli"},  # the typer app
+]
 
 
 def _module(path: Path) -> str:
@@ -55,6 +73,33 @@ def find_cycle(graph: dict[str, set[str]]) -> list[str] | None:
     return None
 
 
+def layer(module: str) -> int:
+    """The index in LAYERS of an mrbench module (`mrbench.report.summary` → report's)."""
+    top = module.split(".")[1]
+    (found,) = [k for k, names in enumerate(LAYERS) if top in names] or [None]
+    assert found is not None, f"{top} is in no layer of LAYERS: place it"
+    return found
+
+
+def upward(graph: dict[str, set[str]]) -> list[str]:
+    """Every import from a lower layer to a higher one, as `a → b`."""
+    return sorted(f"{a} → {b}" for a, bs in graph.items() for b in bs if layer(b) > layer(a))
+
+
+def test_the_layer_check_finds_an_import_that_points_up() -> None:
+    # must catch: a check that only finds cycles (store → report is no cycle) or that
+    # compares names, not layers
+    graph = {"mrbench.store.runs": {"mrbench.report.summary", "mrbench.sim.arena"}}
+    assert upward(graph) == ["mrbench.store.runs → mrbench.report.summary"]
+    assert upward({"mrbench.cli": {"mrbench.errors"}, "mrbench.job": {"mrbench.stop"}}) == []
+
+
+def test_every_import_points_down_the_layers() -> None:
+    graph = import_graph()
+    assert "mrbench.config.curriculum" in graph["mrbench.config"]  # the graph sees imports
+    assert upward(graph) == []
+
+
 def test_the_cycle_finder_finds_a_hidden_cycle() -> None:
     assert find_cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == ["a", "b", "c", "a"]
     assert find_cycle({"a": {"b"}, "b": set(), "c": {"a", "b"}}) is None
@@ -62,5 +107,4 @@ def test_the_cycle_finder_finds_a_hidden_cycle() -> None:
 
 def test_no_module_of_mrbench_imports_itself_round_a_cycle() -> None:
     graph = import_graph()
-    assert "mrbench.trial.curriculum" in graph["mrbench.config"]  # the graph sees imports
     assert find_cycle(graph) is None, " → ".join(find_cycle(graph) or [])

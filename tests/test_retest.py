@@ -12,8 +12,8 @@ import pandas as pd
 import pytest
 
 from mrbench.errors import ConfigError
+from mrbench.retest import retest, retest_config
 from mrbench.store.runs import retest_name
-from mrbench.trial.retest import retest, retest_config
 
 
 def cli(*args: str | Path) -> subprocess.CompletedProcess:

@@ -20,8 +20,8 @@ import torch
 
 from mrbench.env.multi_robot import MultiRobotEnv
 from mrbench.learn.dqn import DQNAgent
+from mrbench.retest import retest_config
 from mrbench.sim import world as sim
-from mrbench.trial.retest import retest_config
 
 CURRENT = sim.World._clockwise_turn
 

@@ -21,7 +21,6 @@ import numpy as np
 import torch
 from torch.utils.flop_counter import FlopCounterMode
 
-from mrbench.bench.peak import PeakProbe, flop, operands, peak_dtypes, sync_of
 from mrbench.bench.project import casts, paper_jobs, project
 from mrbench.config import CAMERA_BACKENDS, compose
 from mrbench.env.multi_robot import MultiRobotEnv
@@ -30,6 +29,7 @@ from mrbench.learn.dqn import DQNAgent, Mode
 from mrbench.learn.group import LearnerGroup, update_all
 from mrbench.learn.heap import keep_freed_memory
 from mrbench.machine import choose_precision, cpu_info
+from mrbench.machine.peak import PeakProbe, flop, operands, peak_dtypes, sync_of
 from mrbench.sim.world import images_of
 from mrbench.trial.evaluate import Evaluator
 from mrbench.trial.loop import together

@@ -12,9 +12,9 @@ from pathlib import Path
 from typing import Any
 
 from mrbench.config import compose
+from mrbench.config.curriculum import stages
 from mrbench.machine import choose_precision, cpu_info
 from mrbench.store.runs import TrialFolder, config_diff, stored_config
-from mrbench.trial.curriculum import stages
 from mrbench.trial.loop import evaluation_steps, update_schedule
 
 # keys that change how fast a trial runs, not what its test runs do

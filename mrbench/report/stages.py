@@ -53,7 +53,7 @@ def _learning(cond: Condition, stage: str, robot: str) -> bool:
 
 def length(curriculum: dict, stage: dict) -> int | None:
     """A stage's steps as the trial ran them: its fixed length times `curriculum.scale`
-    (as trial/curriculum.stages resolves it), None for the rest of train.steps."""
+    (as config/curriculum.stages resolves it), None for the rest of train.steps."""
     if not stage["steps"]:
         return None
     return round(int(stage["steps"]) * float(curriculum.get("scale", 1.0)))

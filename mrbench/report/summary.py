@@ -12,6 +12,7 @@ from typing import Any, Final
 import numpy as np
 import pandas as pd
 
+from mrbench.machine.procs import alive
 from mrbench.report import (
     collisions,
     confirm,
@@ -33,7 +34,6 @@ from mrbench.report.stats import (
     prob_improvement,
     seeds_needed,
 )
-from mrbench.stop import alive
 
 # SPEC §2: our defaults where the paper is silent, as config keys.
 ASSUMPTIONS: Final = [

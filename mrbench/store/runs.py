@@ -28,11 +28,11 @@ from typing import Any, Final
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
+from mrbench.config.curriculum import HAND_OVER, Stage
 from mrbench.machine import choose_precision, cpu_info
 from mrbench.sim.arena import HEADINGS
 from mrbench.sim.rules import CONTACTS, ISLAND_PIXEL, RESTART_TURNS
 from mrbench.store.code import identity, resume_segments
-from mrbench.trial.curriculum import HAND_OVER, Stage
 
 CHECKPOINTS_KEPT: Final[int] = 2
 _UMASK: Final[int] = os.umask(0o022)

@@ -17,12 +17,12 @@ import pandas as pd
 import torch
 from omegaconf import DictConfig, OmegaConf
 
+from mrbench.config.curriculum import Stage, stages
 from mrbench.env.multi_robot import MultiRobotEnv
 from mrbench.learn.determinism import use_deterministic_algorithms
 from mrbench.learn.dqn import DQNAgent, Mode
 from mrbench.learn.group import LearnerGroup, update_all
 from mrbench.learn.heap import keep_freed_memory
-from mrbench.trial.curriculum import Stage, stages
 from mrbench.trial.evaluate import Evaluator, Trace
 from mrbench.trial.metrics import Overtakes, Window, speeds_of
 

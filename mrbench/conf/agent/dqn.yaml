@@ -14,7 +14,7 @@ replay_capacity: 100000   # §4.1
 # auto (default): bf16 only where the CPU runs it natively (AVX-512 BF16 or AMX); elsewhere
 # it is emulated and slower than fp32 (73.5 against 27.8 ms per update on a Xeon without
 # them, 304 against 42 ms on an AVX2-only EPYC: reports/dev/bench_epyc-avx2_2026-12-16.json), so fp32.
-# The choice and its reason go into each trial's meta.json (mrbench/machine.py).
+# The choice and its reason go into each trial's meta.json (mrbench/machine/__init__.py).
 precision: auto
 update_together: auto     # one batched update of all learning robots (mrbench/learn/group.py): auto = on CUDA
 warmup: 500               # §4.1: a robot's first learning steps only collect experience

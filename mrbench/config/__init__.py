@@ -19,12 +19,12 @@ from hydra.errors import HydraException
 from omegaconf import MISSING, DictConfig, OmegaConf, open_dict
 from omegaconf.errors import OmegaConfBaseException
 
+from mrbench.config.curriculum import HAND_OVER, stages
 from mrbench.errors import ConfigError
 from mrbench.sim.arena import HEADINGS, START_POINTS
 from mrbench.sim.rules import CONTACTS, ISLAND_PIXEL, RESTART_TURNS
-from mrbench.trial.curriculum import HAND_OVER, stages
 
-CONF_DIR: Final[Path] = Path(__file__).resolve().parent / "conf"  # shipped in the wheel
+CONF_DIR: Final[Path] = Path(__file__).resolve().parent.parent / "conf"  # shipped in the wheel
 
 
 # --- schemas: types and the set of allowed keys (the values live in conf/ only) --------
@@ -207,7 +207,7 @@ SCHEMAS: Final[dict[str, type]] = {
 }
 DEVICES: Final = ("cpu", "cuda")
 TOGETHER: Final = ("auto", "true", "false")  # agent.update_together; auto: on CUDA only
-PRECISIONS: Final = ("auto", "fp32", "bf16")  # auto: mrbench/machine.py decides
+PRECISIONS: Final = ("auto", "fp32", "bf16")  # auto: mrbench/machine/__init__.py decides
 ARENA_KINDS: Final = ("ring", "oval")
 CAMERA_BACKENDS: Final = ("pybullet", "raycast")
 
