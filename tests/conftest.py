@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import fcntl
+import os
 import subprocess
 import sys
 from collections.abc import Callable, Iterator
@@ -77,11 +79,20 @@ def _worlds(cfg: DictConfig) -> Iterator:
 def tiny_sweep(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str]:
     """`mrbench run -m +experiment=tiny` (4 complete trials with traces), run once per test
     session in a folder of its own: that folder and the command's stdout. Tests must not
-    change it."""
-    tmp = tmp_path_factory.mktemp("tiny")
-    done = mrbench(tmp, "-m", *TINY)
-    assert done.returncode == 0, done.stderr[-2000:]
-    return tmp, done.stdout
+    change it. pytest-xdist's workers share one: the first builds it under a lock in
+    their common temporary folder (the sweep takes both cores), the others read it."""
+    shared = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        shared = shared.parent  # every worker's base folder sits in this one
+    tmp = shared / "tiny-sweep"
+    with open(shared / "tiny-sweep.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not (tmp / "stdout.txt").is_file():
+            tmp.mkdir(exist_ok=True)
+            done = mrbench(tmp, "-m", *TINY)
+            assert done.returncode == 0, done.stderr[-2000:]
+            (tmp / "stdout.txt").write_text(done.stdout)
+    return tmp, (tmp / "stdout.txt").read_text()
 
 
 @pytest.fixture(scope="session")

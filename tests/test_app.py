@@ -466,7 +466,7 @@ def test_a_users_own_option_file_runs_from_config_dir_or_searchpath(tmp_path: Pa
     conf = str(tmp_path / "myconf")
     done = mrbench(tmp_path, *TINY, "--config-dir", conf, "curriculum=my_own")
     assert done.returncode == 0, done.stderr[-1500:]
-    done = mrbench(tmp_path, "-m", *TINY, "--config-dir", conf, "curriculum=my_own,none")
+    done = mrbench(tmp_path, "-m", *TINY, "--config-dir", conf, "curriculum=my_own,none", "seed=1")
     assert done.returncode == 0, done.stderr[-1500:]
     folders = sorted(p.parent.name for p in (tmp_path / "runs" / "tiny").glob("*/seed=1"))
     assert folders == ["curriculum=my_own", "curriculum=none"]

@@ -142,9 +142,9 @@ def test_conditions_of_other_names_pair_by_curriculum_or_as_told(tmp_path: Path)
     """The plan's `curriculum=none,train.steps=40000` reads as `curriculum=none` (its only
     no-curriculum condition), with a note; `--pair` pairs by hand and names what exists
     when it does not. Fails if conditions pair by name only (nothing shared: refused)."""
-    mine = _store(tmp_path, "mine")
+    mine = _store(tmp_path, "mine", range(3))
     (mine / "curriculum=none").rename(mine / "curriculum=none,train.steps=40000")
-    ref = _store(tmp_path, "ref")
+    ref = _store(tmp_path, "ref", range(3))
     result = compare.compare(mine, ref)
     assert {p.name for p in result.pairs} == {
         "curriculum=none (MINE: curriculum=none,train.steps=40000)",

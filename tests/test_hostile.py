@@ -92,9 +92,27 @@ def _cut(path: Path, how: str) -> None:
         ("train.csv", "line end"),
     ],
 )
-def test_a_cut_table_leaves_its_trial_out_of_the_report_by_name(
+def test_a_cut_table_leaves_its_trial_out_by_name(
     tiny_runs: Path, tmp_path: Path, table: str, how: str
 ) -> None:
+    import shutil
+
+    from mrbench.report.aggregate import load
+
+    runs = tmp_path / "runs"
+    shutil.copytree(tiny_runs, runs)
+    (folder,) = runs.glob("tiny/curriculum=none/seed=0")
+    _cut(folder / table, how)
+    exp = load([runs])["tiny"]
+    assert [why[:15] for trial, why in exp.excluded if trial == str(folder)] == ["unusable tables"]
+    assert exp.conditions["curriculum=none"].seeds == [1]
+
+
+def test_a_report_with_a_cut_table_names_the_trial_it_leaves_out(
+    tiny_runs: Path, tmp_path: Path
+) -> None:
+    # the whole command on the cut that once ended in a KeyError (pick_runs): eval.csv
+    # without its last evaluation, cut at a line end so the table looks whole
     import shutil
     import subprocess
     import sys
@@ -102,7 +120,7 @@ def test_a_cut_table_leaves_its_trial_out_of_the_report_by_name(
     runs = tmp_path / "runs"
     shutil.copytree(tiny_runs, runs)
     (folder,) = runs.glob("tiny/curriculum=none/seed=0")
-    _cut(folder / table, how)
+    _cut(folder / "eval.csv", "last evaluation")
     command = [sys.executable, "-m", "mrbench.cli", "report", str(runs), "--out", "out"]
     done = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, check=False)
     assert done.returncode == 0 and "Traceback" not in done.stderr, done.stderr[-1500:]

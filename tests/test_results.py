@@ -13,6 +13,9 @@ from tests.test_archive import files
 ROOT = Path(__file__).resolve().parent.parent
 
 
+# slow: every committed report rebuilt (minutes); test_archive.py rebuilds a small archive's
+# report byte for byte in the default run
+@pytest.mark.slow
 @pytest.mark.skipif(not (ROOT / "results" / "curriculum").is_dir(), reason="nothing archived")
 def test_the_committed_report_is_rebuilt_from_the_archive(tmp_path: Path) -> None:
     command = [sys.executable, "-m", "mrbench.cli", "report", str(ROOT / "results")]
