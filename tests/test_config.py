@@ -74,6 +74,8 @@ def test_part_files_are_not_options() -> None:
         (["robots=fast"], "allowed: equal, paper"),
         (["arena.island_length=3.2"], "arena.island_length"),  # island outside the outer wall
         (["arena.island_width=1.5"], "2 robot diameters"),  # corridor 0.25 m < 0.44 m
+        (["robots.diameter=0.9"], "robots.diameter=0.9 is not allowed: 2 robot diameters"),
+        (["arena.not_a_key=1"], "arena.not_a_key: no such key; arena has: kind, outer_length"),
         (["arena.outer_width=-2"], "arena.outer_width"),
         (["arena.wall_height=0"], "arena.wall_height"),
         (["arena.kind=triangle"], "arena.kind"),

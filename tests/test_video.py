@@ -8,6 +8,7 @@ from pathlib import Path
 
 import cv2
 import numpy as np
+import pytest
 
 from mrbench.view.traces import load_run
 from mrbench.view.video import Painter
@@ -65,3 +66,11 @@ def test_a_bad_evaluation_or_run_is_one_line_naming_the_option(tiny_runs: Path) 
         done = subprocess.run(command, capture_output=True, text=True, check=False)
         assert done.returncode == 2 and done.stderr.startswith(f"mrbench: error: {option}")
         assert len(done.stderr.strip().splitlines()) == 1
+
+
+def test_a_folder_that_is_not_there_is_named_so(tmp_path: Path) -> None:
+    # must catch: "no traced evaluation" for a path that does not exist at all
+    from mrbench.config import ConfigError
+
+    with pytest.raises(ConfigError, match="nope: no such folder"):
+        load_run(tmp_path / "nope")

@@ -9,6 +9,7 @@ from __future__ import annotations
 import copy
 import math
 import os
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Final
@@ -314,9 +315,29 @@ def _compose(overrides: tuple[str, ...], hydra: bool) -> DictConfig:
                 config_name="config", overrides=list(overrides), return_hydra_config=hydra
             )
     except (HydraException, OmegaConfBaseException) as err:
-        raise ConfigError(_first_line(err)) from None
+        raise ConfigError(_unknown_key(overrides, _first_line(err))) from None
     _check_dict_overrides(overrides, cfg)
     return validate(cfg)
+
+
+def _unknown_key(overrides: tuple[str, ...], message: str) -> str:
+    """Hydra's "Could not override 'a.b': Key 'b' is not in struct" with the keys `a` has."""
+    found = re.match(r"Could not override '([\w.]+)': Key '\w+' is not in struct", message)
+    if not found or "." not in found.group(1):
+        return message
+    key = found.group(1)
+    parent = key.rsplit(".", 1)[0]
+    rest = tuple(o for o in overrides if o.split("=", 1)[0].lstrip("+~") != key)
+    try:
+        with initialize_config_dir(config_dir=str(CONF_DIR), version_base=None):
+            node = OmegaConf.select(
+                hydra_compose(config_name="config", overrides=list(rest)), parent
+            )
+    except (HydraException, OmegaConfBaseException):
+        return message
+    if not isinstance(node, DictConfig):
+        return message
+    return f"{key}: no such key; {parent} has: {', '.join(map(str, node.keys()))}"
 
 
 def _check_dict_overrides(overrides: tuple[str, ...], cfg: DictConfig) -> None:
@@ -465,12 +486,21 @@ def _check_arena(arena: Any, diameter: float) -> None:
             f"the island must lie inside the outer wall: < arena.outer_{axis}={outer}",
         )
         corridor = (outer - island) / 2
+        if outer - 2 * min_width <= 0:  # no island makes room: the robots are too big
+            _require(
+                corridor >= min_width - 1e-12,
+                "robots.diameter",
+                diameter,
+                f"2 robot diameters must fit across the corridor ({corridor:.3f} m along "
+                f"arena.outer_{axis}={outer}): <= {corridor / 2:.3f}",
+            )
         _require(
             corridor >= min_width - 1e-12,
             f"arena.island_{axis}",
             island,
             f"the corridor ({corridor:.3f} m) must be at least 2 robot diameters "
-            f"({min_width:.2f} m): <= {outer - 2 * min_width:.3f}",
+            f"({min_width:.2f} m): <= {outer - 2 * min_width:.3f}, or "
+            f"robots.diameter <= {corridor / 2:.3f}",
         )
     if arena.kind == "oval":
         straight = arena.outer_length - arena.outer_width

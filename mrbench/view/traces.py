@@ -30,6 +30,8 @@ class TestRun:
 def load_run(run_dir: Path, evaluation: int | None = None, run: int | None = None) -> TestRun:
     """Test run `run` (default: the longest) of traced evaluation `evaluation` (default:
     the last traced one) of the trial in `run_dir`."""
+    if not run_dir.is_dir():
+        raise ConfigError(f"RUN_DIR {run_dir}: no such folder")
     found = traced(run_dir)
     evaluations = list(found)
     if not (run_dir / "config.yaml").is_file() or not evaluations:
