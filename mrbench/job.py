@@ -57,7 +57,7 @@ class StoreHook(trial_lib.Hook):
         self.folder, self.cfg, self.progress, self.recorder = folder, cfg, progress, recorder
         self.probe = probe
         self.interrupt = Interrupt()  # `execute` makes it the SIGTERM and SIGINT handler
-        self.interrupt.defer = True  # a trial stops between steps, but in an evaluation
+        self.interrupt.defer = True  # a signal stops the trial at its step's end (on_step_end)
         self.saved_at, self.write_s = 0, 0.0  # the newest checkpoint's step and its write
 
     def on_stage(self, trial: trial_lib.Trial) -> None:
