@@ -36,6 +36,8 @@ class TrialData:
     evals: pd.DataFrame
     retests: dict[str, pd.DataFrame] = field(default_factory=dict)  # retest/<name>.csv
     means: pd.DataFrame | None = field(default=None, repr=False, compare=False)  # eval_means
+    # recount.last_traced: traced evaluation → confirmed passes per test run (None: solo)
+    passes: dict[int, list[int] | None] = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def name(self) -> str:

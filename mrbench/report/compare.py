@@ -326,8 +326,7 @@ def upto(trial: TrialData, steps: int) -> TrialData:
         train=trial.train[trial.train["env_step"] <= steps].reset_index(drop=True),
         evals=evals.reset_index(drop=True),
         means=None,
-    )
-    cut.__dict__["_traced_passes"] = trial.__dict__.setdefault("_traced_passes", {})
+    )  # `passes` is shared: a traced evaluation's count does not depend on the cut
     return cut
 
 

@@ -6,6 +6,7 @@ holds exactly the numbers drawn.
 
 from __future__ import annotations
 
+import itertools
 import math
 import textwrap
 from pathlib import Path
@@ -65,8 +66,7 @@ def colours(exp: Experiment) -> dict[str, str]:
         for cond in exp.conditions.values()
         if cond.name == f"curriculum={cond.curriculum}"
     }
-    free = [c for c in OTHER_COLOURS if c not in named.values()]
-    others = iter(free * (1 + len(exp.conditions) // len(free)))
+    others = itertools.cycle([c for c in OTHER_COLOURS if c not in named.values()] or OTHER_COLOURS)
     return {cond: named.get(cond) or next(others) for cond in exp.conditions}
 
 

@@ -123,15 +123,9 @@ def robots(exp: Experiment) -> Robots | None:
     cond = exp.paper(settings().paper_conditions[1])
     if cond is None or without is None:
         return None
-    curriculum = cond.trials[0].config["curriculum"]
-    spans = {
-        a: sum(
-            stages.length(curriculum, s)
-            for s in curriculum["stages"]
-            if s["steps"] and stages.learns(s, a)
-        )
-        for a in order
-    }
+    config = cond.trials[0].config
+    plan = list(zip(config["curriculum"]["stages"], stages.fixed_lengths(config), strict=True))
+    spans = {a: sum(n for s, n in plan if n and stages.learns(s, a)) for a in order}
     if not all(spans.values()):
         return None
     evaluated = [

@@ -57,7 +57,7 @@ def last_traced(trial: TrialData, before: int | None = None) -> tuple[int, list[
         for k, path in traced(trial.path).items()
         if k in steps.index and (before is None or steps[k] <= before)
     }
-    counted: dict[int, list[int] | None] = trial.__dict__.setdefault("_traced_passes", {})
+    counted = trial.passes
     for k in sorted(found, reverse=True):
         if k not in counted:
             counted[k] = _count(trial, agents, np.load(found[k]))

@@ -20,6 +20,7 @@ import pandas as pd
 from omegaconf import OmegaConf
 from scipy.stats import spearmanr
 
+from mrbench.config import curriculum
 from mrbench.report.aggregate import Condition, Experiment, TrialData
 from mrbench.report.settings import settings
 from mrbench.report.stats import mean_band
@@ -51,12 +52,17 @@ def _learning(cond: Condition, stage: str, robot: str) -> bool:
     return True
 
 
-def length(curriculum: dict, stage: dict) -> int | None:
-    """A stage's steps as the trial ran them: its fixed length times `curriculum.scale`
-    (as config/curriculum.stages resolves it), None for the rest of train.steps."""
-    if not stage["steps"]:
-        return None
-    return round(int(stage["steps"]) * float(curriculum.get("scale", 1.0)))
+def fixed_lengths(config: dict) -> list[int | None]:
+    """Each curriculum stage's steps as the trial ran them (config/curriculum.stages
+    resolves them: fixed lengths times `curriculum.scale`), None for the stage that runs
+    the rest of train.steps."""
+    plan = config["curriculum"]["stages"]
+    resolved = curriculum.stages(
+        OmegaConf.create(config["curriculum"]),
+        list(config["robots"]["agents"]),
+        int(config["train"]["steps"]),
+    )
+    return [s.steps if raw["steps"] else None for raw, s in zip(plan, resolved, strict=True)]
 
 
 def learns(stage: dict, robot: str) -> bool:

@@ -660,15 +660,8 @@ def _stage_lengths(exp: Experiment) -> list[int]:
     """The lengths of the curricula's fixed stages as run (10,000 alone, 6,000 frozen, times
     `curriculum.scale`): the spans of learning steps over which the conditions' learners
     are compared."""
-    return sorted(
-        {
-            stages.length(curriculum, s)
-            for c in exp.conditions.values()
-            for curriculum in [c.trials[0].config["curriculum"]]
-            for s in curriculum["stages"]
-            if s["steps"]
-        }
-    )
+    lengths = (stages.fixed_lengths(c.trials[0].config) for c in exp.conditions.values())
+    return sorted({n for each in lengths for n in each if n})
 
 
 def _hand_over_section(exp: Experiment, slow: str) -> list[str]:
