@@ -43,7 +43,7 @@ def main() -> None:
 )
 def run(ctx: typer.Context) -> None:
     """Run trials with Hydra: `+experiment=paper_world` is the paper; any Hydra flag works."""
-    from mrbench.precheck import check_args, hydra_order
+    from mrbench.run.precheck import check_args, hydra_order
     from mrbench.store.runs import ConfigMismatch
 
     args = list(ctx.args)
@@ -51,14 +51,14 @@ def run(ctx: typer.Context) -> None:
         check_args(args)
     except (ConfigError, ConfigMismatch) as err:
         raise fail(str(err)) from None
-    from mrbench.run_help import run_help
+    from mrbench.run.help import run_help
 
     text = run_help(args)  # --help: Hydra's text without Hydra's listing of its own groups
     if text is not None:
         print(text)
         return
-    from mrbench.app import main as hydra_main  # torch, the simulator: only to run trials
-    from mrbench.stop import COMMAND_PID, stop_with_the_workers
+    from mrbench.run.app import main as hydra_main  # torch, the simulator: only to run trials
+    from mrbench.run.stop import COMMAND_PID, stop_with_the_workers
 
     sys.argv = ["mrbench run", *hydra_order(args)]
     os.environ[COMMAND_PID] = str(os.getpid())  # a trial in another process is a worker's
@@ -71,7 +71,7 @@ def list_runs(
     runs_dir: Annotated[Path, typer.Argument(help="the run store to list")] = Path("runs"),
 ) -> None:
     """List every trial under RUNS_DIR: status, steps, last evaluation, age."""
-    from mrbench.store.progress import format_table
+    from mrbench.run.progress import format_table
     from mrbench.store.runs import list_trials
 
     if not runs_dir.is_dir():

@@ -16,7 +16,7 @@ import torch
 from rerun.chunk import RrdReader
 
 from mrbench.config import compose, group_options
-from mrbench.precheck import expand
+from mrbench.run.precheck import expand
 from mrbench.store.runs import TrialFolder
 from tests.conftest import TINY, mrbench, tiny
 
@@ -335,8 +335,8 @@ def _signalled_at(
     """SIGTERM to this process in `Progress.update` at `step` (during the step), or in
     `Evaluator.run` at its `step`-th call; `in_a_finalizer`: from a `__del__`, where an
     exception the handler raises is dropped (rerun's RecordingStream flushes in one)."""
-    from mrbench.stop import COMMAND_PID
-    from mrbench.store.progress import Progress
+    from mrbench.run.progress import Progress
+    from mrbench.run.stop import COMMAND_PID
     from mrbench.trial.evaluate import Evaluator
 
     monkeypatch.delenv(COMMAND_PID, raising=False)  # this process is the command, no worker
@@ -371,7 +371,7 @@ def test_a_sigterm_stops_the_trial_at_its_steps_end_with_a_checkpoint_it_resumes
     # must catch: no checkpoint on the signal (the resume starts at the last periodic one,
     # step 10), a checkpoint without the window so far (the resumed train.csv differs),
     # and a handler that raises mid-step into a finalizer that drops it (the trial trains on)
-    from mrbench.job import execute
+    from mrbench.run.job import execute
 
     def run(where: str) -> dict:
         return execute(compose([*TINY, f"run.dir={tmp_path / where}"]), [])
@@ -399,7 +399,7 @@ def test_a_sigterm_during_an_evaluation_stops_it_at_once_even_if_a_finalizer_dro
 ) -> None:
     # an evaluation is in the state only once it has ended: it stops at once, and resumes
     # from the checkpoint before it; a lost exception stops the trial at the step's end
-    from mrbench.job import execute
+    from mrbench.run.job import execute
 
     for finalizer in (False, True):
         with monkeypatch.context() as patch:
@@ -491,7 +491,7 @@ def test_a_trial_stopped_at_a_step_resumes_to_the_uninterrupted_trial(tmp_path: 
     resume would start at step 0 and the tables still match, so the step is asserted), or
     if a second run trains on."""
     from mrbench.config import ConfigError
-    from mrbench.job import execute
+    from mrbench.run.job import execute
 
     def run(where: str, *more: str) -> tuple[dict, Path]:
         cfg = compose([*TINY, "run.checkpoint_every=30", f"run.dir={tmp_path / where}", *more])

@@ -45,7 +45,7 @@ def test_a_resume_with_other_code_is_refused_or_recorded(tmp_path: Path) -> None
     the resume is refused, naming both and the key; with run.other_code=true it runs to the
     end and meta.json keeps both segments. Fails if the resume overwrites `git` in silence
     (the old code's record is lost)."""
-    from mrbench.job import execute
+    from mrbench.run.job import execute
 
     def run(*more: str) -> dict:
         return execute(compose([*TINY, f"run.dir={tmp_path}", *more]), [])

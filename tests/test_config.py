@@ -129,7 +129,7 @@ def test_the_job_part_of_a_hydra_compose_is_what_compose_makes() -> None:
 def test_the_budget_experiment_lands_beside_the_papers_world_as_a_variant() -> None:
     # must catch: its steps set in the file's body (then its folder is the paper's
     # `curriculum=none` and its trials would be refused there, or overwrite it), or another world
-    from mrbench.precheck import expand
+    from mrbench.run.precheck import expand
     from mrbench.store.runs import trial_dir
 
     jobs = expand(["+experiment=budget"], multirun=False)
@@ -145,8 +145,8 @@ def test_the_budget_experiment_lands_beside_the_papers_world_as_a_variant() -> N
 def test_the_plans_trials_land_in_the_folders_its_report_reads() -> None:
     # must catch: a seed outside 10-19, another world, the no-curriculum trials stopping at
     # 30,000 (no equal-budget reading), or a folder name conf/report/confirm.yaml does not name
-    from mrbench.precheck import expand
     from mrbench.report.confirm import plan
+    from mrbench.run.precheck import expand
     from mrbench.store.runs import trial_dir
 
     for experiment, name, steps in (

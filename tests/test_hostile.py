@@ -50,7 +50,7 @@ def test_a_complete_trial_without_its_meta_is_not_trained_again(tmp_path: Path) 
 def test_an_error_before_the_loop_marks_the_trial_failed(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    from mrbench.job import execute
+    from mrbench.run.job import execute
     from mrbench.trial import loop
     from tests.conftest import tiny
 
@@ -269,7 +269,7 @@ def test_an_override_hydra_misreads_is_refused_saying_what_to_type(arg: str, sai
     """Hydra's lexer message ("LexerNoViableAltException") or its warning for a missing
     search path (it trains with the defaults) become one line that names the fix."""
     from mrbench.config import ConfigError
-    from mrbench.precheck import check_args
+    from mrbench.run.precheck import check_args
 
     with pytest.raises(ConfigError) as err:
         check_args(["+experiment=tiny", arg])

@@ -13,7 +13,7 @@ ROOT = Path(mrbench.__file__).parent
 # The package's layers, lowest first: a module imports only from its own layer or below.
 # Each entry is a top-level module or folder of mrbench/ (docs/usage.md's code map).
 LAYERS: list[set[str]] = [
-    {"errors", "machine", "hydra_internals"},  # the machine: CPU, matmul peak, processes
+    {"errors", "machine"},  # the machine: CPU, matmul peak, processes
     {"sim"},  # the pybullet world, its camera and arena
     {"config"},  # the typed config and the curriculum's stages
     {"env"},  # the PettingZoo environment
@@ -22,7 +22,7 @@ LAYERS: list[set[str]] = [
     {"store"},  # run folders: tables, checkpoints, meta.json, archives
     {"view"},  # recordings, pictures, videos
     {"report"},  # reports over trials
-    {"precheck", "run_help", "stop", "job", "app", "retest"},  # the run and retest commands
+    {"run", "retest"},  # the run and retest commands
     {"bench"},  # the benchmark, which runs trials and projects experiments
     {"cli"},  # the typer app
 ]
@@ -91,7 +91,9 @@ def test_the_layer_check_finds_an_import_that_points_up() -> None:
     # compares names, not layers
     graph = {"mrbench.store.runs": {"mrbench.report.summary", "mrbench.sim.arena"}}
     assert upward(graph) == ["mrbench.store.runs → mrbench.report.summary"]
-    assert upward({"mrbench.cli": {"mrbench.errors"}, "mrbench.job": {"mrbench.stop"}}) == []
+    assert (
+        upward({"mrbench.cli": {"mrbench.errors"}, "mrbench.run.job": {"mrbench.run.stop"}}) == []
+    )
 
 
 def test_every_import_points_down_the_layers() -> None:

@@ -11,7 +11,7 @@ from mrbench.config import compose
 
 
 def test_a_trial_samples_the_peak_as_it_runs_and_learns_the_same(tmp_path: Path) -> None:
-    from mrbench.job import execute
+    from mrbench.run.job import execute
 
     folders = {}
     for every in (0, 10):
@@ -32,7 +32,7 @@ def test_a_trial_samples_the_peak_as_it_runs_and_learns_the_same(tmp_path: Path)
 
 
 def test_a_resumed_trial_keeps_its_earlier_samples() -> None:
-    from mrbench.job import _probe
+    from mrbench.run.job import _probe
 
     cfg = compose(["+experiment=tiny", "run.peak_every=10"])
     probe = _probe(cfg, {"peak_samples": {"fp32": [50.0, 70.0]}, "peak_probe_s": 2.5}, "fp32")

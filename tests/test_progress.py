@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from mrbench.config import compose
-from mrbench.store.progress import STEP_WEIGHT, Progress, table
+from mrbench.run.progress import STEP_WEIGHT, Progress, table
 from mrbench.trial.loop import total_steps, update_schedule
 
 

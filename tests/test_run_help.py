@@ -8,9 +8,9 @@ import sys
 
 import pytest
 
-from mrbench.run_help import run_help
+from mrbench.run.help import run_help
 
-HYDRAS_HELP = "import sys; from mrbench.app import main; sys.argv[0] = 'mrbench run'; main()"
+HYDRAS_HELP = "import sys; from mrbench.run.app import main; sys.argv[0] = 'mrbench run'; main()"
 
 
 def hydras_help(*args: str) -> str:

@@ -24,7 +24,7 @@ NOT_THE_EXPERIMENT = {"seed", "agent.precision", "device", "threads"}
 def paper_jobs(overrides: list[str]) -> list[Any]:
     """The composed configs of the trials `mrbench run +experiment=paper_world` launches
     (`make reproduce`): the paper's comparison in the paper's world."""
-    from mrbench.precheck import expand
+    from mrbench.run.precheck import expand
 
     return [compose(j) for j in expand([*overrides, "+experiment=paper_world"], multirun=False)]
 

@@ -54,7 +54,7 @@ hydra:
     subdir: ${hydra.job.num}
   callbacks:
     summary:
-      _target_: mrbench.store.progress.SweepSummary
+      _target_: mrbench.run.progress.SweepSummary
   help:
     app_name: mrbench run
     header: |

@@ -18,9 +18,9 @@ from omegaconf import DictConfig
 from mrbench.config import ConfigError
 from mrbench.machine import choose_precision, cpu_info
 from mrbench.machine.peak import PeakProbe, peak_dtypes
-from mrbench.stop import Interrupt, handle, leave_if_a_worker
+from mrbench.run.progress import Progress
+from mrbench.run.stop import Interrupt, handle, leave_if_a_worker
 from mrbench.store.code import CodeMismatch
-from mrbench.store.progress import Progress
 from mrbench.store.runs import (
     Busy,
     CheckpointError,

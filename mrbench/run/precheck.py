@@ -20,7 +20,7 @@ from hydra.types import RunMode
 
 from mrbench.config import compose
 from mrbench.errors import ConfigError
-from mrbench.hydra_internals import args_parser, sweep_jobs
+from mrbench.run.hydra_internals import args_parser, sweep_jobs
 from mrbench.store.runs import MetaError, TrialFolder, trial_dir
 
 

@@ -17,8 +17,8 @@ from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf, flag_override
 
 from mrbench.config import CONF_DIR
-from mrbench.hydra_internals import args_parser, flags_help
-from mrbench.precheck import first_job
+from mrbench.run.hydra_internals import args_parser, flags_help
+from mrbench.run.precheck import first_job
 
 FILLED = frozenset({"FLAGS_HELP", "CONFIG"})  # the template's $-names this module fills
 

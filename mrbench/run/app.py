@@ -1,9 +1,9 @@
 """`mrbench run`: the Hydra application. compose → validate → one trial into its run folder.
 
 `main` is a plain `@hydra.main`, so every Hydra flag works (`-m`, `--cfg job`, `--info`,
-`hydra/launcher=…`). Before Hydra starts, `mrbench.precheck` composes every trial the
+`hydra/launcher=…`). Before Hydra starts, `mrbench.run.precheck` composes every trial the
 command would launch, so bad input is one line and exit code 2 before anything is written.
-Torch and the simulator load only once a trial runs (`mrbench.job`), so `mrbench run
+Torch and the simulator load only once a trial runs (`mrbench.run.job`), so `mrbench run
 --help` and `--cfg job` answer at once.
 """
 
@@ -18,8 +18,8 @@ from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
 from mrbench.config import CONF_DIR, ConfigError, validate
-from mrbench.precheck import task_overrides
-from mrbench.store.progress import append_result
+from mrbench.run.precheck import task_overrides
+from mrbench.run.progress import append_result
 
 
 @hydra.main(config_path=str(CONF_DIR), config_name="config", version_base=None)
@@ -37,6 +37,6 @@ def main(cfg: DictConfig) -> None:
         )
         return
     OmegaConf.set_readonly(cfg, True)
-    from mrbench.job import execute  # torch, the simulator: only now
+    from mrbench.run.job import execute  # torch, the simulator: only now
 
     append_result(results, execute(cfg, overrides))
