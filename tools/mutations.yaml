@@ -470,8 +470,8 @@
   - tests/test_report.py::test_the_paper_world_is_reported_beside_the_first_world
 - name: 'reasons for (c): a robot''s span from every stage, not those it learns in'
   path: mrbench/report/reasons.py
-  old: '            if s["steps"] and stages.learns(s, a)'
-  new: '            if s["steps"]'
+  old: '    spans = {a: sum(n for s, n in plan if n and stages.learns(s, a)) for a in order}'
+  new: '    spans = {a: sum(n for s, n in plan if n) for a in order}'
   tests:
   - tests/test_report.py::test_the_reasons_for_c_are_set_side_by_side_paired_by_seed
 - name: 'reasons for (c): a robot''s frozen windows counted as learning'
@@ -528,3 +528,15 @@
   new: '            self.replay.share_profit(reward, self.ps_k - 1, self.ps_beta)'
   tests:
   - tests/test_dqn.py
+- name: the CPU's flags matched as substrings
+  path: mrbench/machine/__init__.py
+  old: '    return {"model": model, **{flag: flag in flags for flag in FLAGS}}'
+  new: '    return {"model": model, **{flag: any(flag in f for f in flags) for flag in FLAGS}}'
+  tests:
+  - tests/test_machine.py
+- name: the mmap threshold below the update's blocks
+  path: mrbench/learn/heap.py
+  old: 'MMAP_THRESHOLD = 32 * 2**20 '
+  new: 'MMAP_THRESHOLD = 16 * 2**20 '
+  tests:
+  - tests/test_heap.py

@@ -15,7 +15,7 @@ import ctypes
 import ctypes.util
 
 M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3  # mallopt's parameters (malloc.h)
-MMAP_THRESHOLD = 32 * 2**20  # B: glibc's largest allowed value on 64-bit (HEAP_MAX / 2)
+MMAP_THRESHOLD = 32 * 2**20  # B: the ceiling of glibc's own dynamic threshold on 64-bit
 TRIM_THRESHOLD = 2**30  # B: never trim the heap's top during a trial
 
 

@@ -16,14 +16,21 @@ FLAGS: Final = ("avx2", "avx512f", "avx512_bf16", "amx_bf16", "amx_tile")  # the
 @functools.cache
 def cpu_info() -> dict[str, Any]:
     """The CPU's model and, for each flag in FLAGS, whether it has it."""
-    model, flags = platform.processor() or "unknown", set()
+    text = ""
     with contextlib.suppress(OSError):
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            key, _, value = line.partition(":")
-            if key.strip() == "model name":
-                model = value.strip()
-            elif key.strip() == "flags":
-                flags = set(value.split())
+        text = Path("/proc/cpuinfo").read_text()
+    return parse_cpuinfo(text, platform.processor() or "unknown")
+
+
+def parse_cpuinfo(text: str, fallback_model: str = "unknown") -> dict[str, Any]:
+    """/proc/cpuinfo's `model name` (not its numeric `model`) and its whole-word flags."""
+    model, flags = fallback_model, set()
+    for line in text.splitlines():
+        key, _, value = line.partition(":")
+        if key.strip() == "model name":
+            model = value.strip()
+        elif key.strip() == "flags":
+            flags = set(value.split())
     return {"model": model, **{flag: flag in flags for flag in FLAGS}}
 
 
