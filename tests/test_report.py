@@ -107,6 +107,24 @@ def store(tmp_path: Path) -> Path:
     return runs
 
 
+def test_the_evaluation_noise_share_is_a_share(tmp_path: Path) -> None:
+    # must catch: the ratio left unbounded (417 % of a variance), or the between-seed
+    # variance taken from the last evaluations instead of the final scores
+    from mrbench.report.summary import evaluation_noise_share
+
+    for seed, last in ((0, [100, 150, 200]), (1, [200, 250, 300])):
+        make_trial(tmp_path, "curriculum=none", seed, [1, 1, 1, 1], [1, 1, 1, 1], [0, *last])
+    # a trial's last 3: variance of their mean 2,500 / 3; between the finals 150 and 250: 5,000
+    cond = load([tmp_path])["exp"].conditions["curriculum=none"]
+    assert evaluation_noise_share(cond) == pytest.approx(2500 / 3 / 5000)
+    for seed, last in ((2, [100, 150, 200]), (3, [110, 160, 210])):
+        make_trial(tmp_path / "close", "curriculum=none", seed, [1] * 4, [1] * 4, [0, *last])
+    assert (
+        evaluation_noise_share(load([tmp_path / "close"])["exp"].conditions["curriculum=none"])
+        == 1.0
+    )
+
+
 def test_figure_tables_are_the_means_over_seeds(store: Path, tmp_path: Path) -> None:
     report(load([store])["exp"], tmp_path / "out")
     fig6 = pd.read_csv(tmp_path / "out" / "fig6_collisions.csv", index_col=0)
@@ -151,9 +169,10 @@ def test_verdicts_follow_the_data(store: Path, tmp_path: Path) -> None:
     assert "differ by +293.3 steps (with − without)" in summary
     assert "(sd 4.7 and 14.1)" in summary and "finds a difference of 29.5 steps" in summary
     # without: last evaluations 100, 150, 200 and 120, 170, 220: variance of their mean
-    # 2,500 / 3 each, against 200 between the finals 150 and 170: 417 %; with: (2,500 / 3 +
-    # 1,033.3 / 3) / 2 = 588.9 against 22.2: 2,650 %
-    assert "accounts for 2650 % (with curriculum) and 417 % (without)" in summary
+    # 2,500 / 3 each, against 200 between the finals 150 and 170; with: (2,500 / 3 +
+    # 1,033.3 / 3) / 2 = 588.9 against 22.2. The noise alone predicts more than the seeds
+    # show: it explains all of it
+    assert "accounts for 100 % (with curriculum) and 100 % (without)" in summary
 
     flipped = tmp_path / "flipped"
     make_trial(flipped, "curriculum=none", 0, [1, 2, 8, 9], [10, 4, 2, 2], [50, 100, 150, 200])

@@ -540,3 +540,9 @@
   new: 'MMAP_THRESHOLD = 16 * 2**20 '
   tests:
   - tests/test_heap.py
+- name: the evaluation noise's share of the seeds' variance left unbounded
+  path: mrbench/report/summary.py
+  old: '    return min(within / between, 1.0)'
+  new: '    return within / between'
+  tests:
+  - tests/test_report.py::test_the_evaluation_noise_share_is_a_share

@@ -7,17 +7,12 @@ comparison is per seed (paired), as for the curriculum variants.
 
 from __future__ import annotations
 
-from typing import Final
-
 import numpy as np
 import pandas as pd
 
 from mrbench.report import collisions, stages
 from mrbench.report.aggregate import Condition, Experiment
 from mrbench.report.stats import paired, smallest_p
-
-FIRST_WORLD: Final = "curriculum=none"  # the baseline's condition in the paper experiment
-
 
 Finals = dict[str, dict[int, float]]  # condition → seed → final score (summary.finals_by_seed)
 
@@ -44,7 +39,7 @@ def table(
 ) -> tuple[pd.DataFrame, list[str]]:
     """One row per reading and one for the first world on the seeds they share, and the
     paired comparisons of each reading with the first world."""
-    base = paper.conditions.get(FIRST_WORLD) if paper is not None else None
+    base = paper.without_curriculum() if paper is not None else None
     rows, lines = [], []
     for cond in screen.conditions.values():
         reading = ",".join(p for p in cond.name.split(",") if not p.startswith("curriculum="))
@@ -86,9 +81,10 @@ def section(
     shown, lines = table(screen, paper, finals, paper_finals)
     if shown.empty:
         return []
+    base = paper.without_curriculum() if paper is not None else None
     where = (
-        f"the first world's `{FIRST_WORLD}` trials of `{paper.name}` on the same seeds"
-        if paper is not None and FIRST_WORLD in paper.conditions
+        f"the first world's `{base.name}` trials of `{paper.name}` on the same seeds"
+        if paper is not None and base is not None
         else "no first-world baseline (report it beside the paper experiment's trials)"
     )
     return [

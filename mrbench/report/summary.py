@@ -134,13 +134,17 @@ def final_scores(cond: Condition) -> np.ndarray:
 def evaluation_noise_share(cond: Condition) -> float:
     """How much of the seeds' variance of final scores the spread between a trial's own
     last evaluations explains: the variance of their mean, averaged over trials, over the
-    variance between the trials' final scores (NaN below two trials or two evaluations)."""
+    variance between the trials' final scores. A share, so at most 1: where the noise alone
+    predicts more variance than the seeds show, it explains all of it (NaN below two trials
+    or two evaluations, or where neither varies)."""
     lasts = _last_evaluations(cond)
     if len(lasts) < 2 or min(len(last) for last in lasts) < 2:
         return float("nan")
-    within = np.mean([last.var(ddof=1) / len(last) for last in lasts])
-    between = np.var(final_scores(cond), ddof=1)
-    return float(within / between) if between > 0 else float("nan")
+    within = float(np.mean([last.var(ddof=1) / len(last) for last in lasts]))
+    between = float(np.var(final_scores(cond), ddof=1))
+    if between <= 0:
+        return 1.0 if within > 0 else float("nan")
+    return min(within / between, 1.0)
 
 
 def _percent(share: float) -> str:
