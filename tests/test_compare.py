@@ -6,14 +6,14 @@ from __future__ import annotations
 
 import json
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import pandas as pd
 import pytest
 import yaml
+from typer.testing import CliRunner, Result
 
+from mrbench.cli import app
 from mrbench.report import compare
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -41,9 +41,9 @@ def _words(result: compare.Comparison, condition: str) -> dict[str, str]:
     return {r.measure: r.word for r in result.rows if r.condition == condition}
 
 
-def _cli(*args: str) -> subprocess.CompletedProcess:
-    command = [sys.executable, "-m", "mrbench.cli", "compare", *args]
-    return subprocess.run(command, capture_output=True, text=True, check=False)
+def _cli(*args: str) -> Result:
+    """`mrbench compare ARGS` in this process (in a process of its own: test_cli.py's refusals)."""
+    return CliRunner().invoke(app, ["compare", *args])
 
 
 def test_a_store_agrees_with_itself_and_its_tables_are_identical(tmp_path: Path) -> None:
@@ -87,10 +87,10 @@ def test_another_world_under_the_same_name_is_refused(tmp_path: Path) -> None:
 
 def test_the_command_exits_by_what_it_found_and_refuses_bad_input(tmp_path: Path) -> None:
     ref, shifted = _store(tmp_path, "ref", range(4)), _store(tmp_path, "s", range(4), 400.0)
-    assert _cli(str(ref), str(ref)).returncode == 0
+    assert _cli(str(ref), str(ref)).exit_code == 0
     out = tmp_path / "out"
     done = _cli(str(shifted), str(ref), "--out", str(out))
-    assert done.returncode == 1
+    assert done.exit_code == 1
     assert {p.name for p in out.iterdir()} == {"summary.md", "fig9_compare.png", "fig6_compare.png"}
     (tmp_path / "empty").mkdir()
     (tmp_path / "file").write_text("")
@@ -101,8 +101,8 @@ def test_the_command_exits_by_what_it_found_and_refuses_bad_input(tmp_path: Path
         [str(ref), str(ref), "--out", "/proc/mrbench-cannot"],  # found after the comparison
     ):
         bad = _cli(*args)
-        assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1, bad.stderr
-        assert "Traceback" not in bad.stderr
+        assert bad.exit_code == 2 and len(bad.stderr.strip().splitlines()) == 1, bad.stderr
+        assert isinstance(bad.exception, SystemExit)  # refused, not raised
     assert not (tmp_path / "file").read_text()
 
 
@@ -156,13 +156,13 @@ def test_conditions_of_other_names_pair_by_curriculum_or_as_told(tmp_path: Path)
     two = compare.compare(mine, ref)
     assert {p.name for p in two.pairs} == {"curriculum=slow_first"}
     by_hand = _cli(str(mine), str(ref), "--pair", "curriculum=none,b=1:curriculum=none")
-    assert by_hand.returncode == 0, by_hand.stderr
+    assert by_hand.exit_code == 0, by_hand.stderr
     assert "curriculum=none (MINE: curriculum=none,b=1)" in by_hand.stdout
     assert "(--pair)" in by_hand.stdout
     other = _cli(str(mine), str(ref), "--pair", "curriculum=slow_first:curriculum=none")
-    assert other.returncode == 2 and "differ in curriculum.name" in other.stderr
+    assert other.exit_code == 2 and "differ in curriculum.name" in other.stderr
     wrong = _cli(str(mine), str(ref), "--pair", "curriculum=nope:curriculum=none")
-    assert wrong.returncode == 2 and "MINE has curriculum=none,b=1" in wrong.stderr
+    assert wrong.exit_code == 2 and "MINE has curriculum=none,b=1" in wrong.stderr
 
 
 def test_a_store_without_the_papers_conditions_is_refused(tmp_path: Path) -> None:
@@ -173,7 +173,7 @@ def test_a_store_without_the_papers_conditions_is_refused(tmp_path: Path) -> Non
             data["curriculum"]["name"] = "fast_first"
             config.write_text(yaml.safe_dump(data))
     done = _cli(*map(str, stores))
-    assert done.returncode == 2 and "no condition of the paper's curricula" in done.stderr
+    assert done.exit_code == 2 and "no condition of the paper's curricula" in done.stderr
     assert len(done.stderr.strip().splitlines()) == 1
 
 

@@ -403,6 +403,7 @@ CLI_REFUSALS: tuple[tuple[str, ...], ...] = (
     ("view", "no-such-folder"),
     ("retest", "no-such-folder"),
     ("archive", "no-such-folder", "no-such-archive"),
+    ("compare", "no-such-folder", "no-such-folder"),
 )
 # what a user types and expects at once: help, the refusals, the store's listing
 CLI_COMMANDS: tuple[tuple[str, ...], ...] = (
