@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import copy
+from typing import Any
+
 import pytest
 from omegaconf import OmegaConf
 
@@ -162,3 +165,45 @@ def test_the_plans_trials_land_in_the_folders_its_report_reads() -> None:
             assert trial_dir(cfg, job).parts[-3:-1] == (plan().experiment, name)
             seeds.append(cfg.seed)
         assert seeds == plan().seeds == list(range(10, 20))
+
+
+def _drop(node: Any, dotted: str) -> None:
+    """Delete a dotted key from a plain config (from every stage for a stage's key)."""
+    *path, key = dotted.split(".")
+    for part in path:
+        node = node[part]
+    for item in node if isinstance(node, list) else [node]:
+        del item[key]
+
+
+def test_a_stored_config_without_the_keys_it_predates_reads_as_it_ran() -> None:
+    # must catch: a key of PREDATES not filled in (a stage's only in the first stage), a
+    # value a newer trial stored overwritten, or a schema default other than the table's
+    from mrbench.config.schema import PREDATES
+    from mrbench.store.runs import upgrade
+
+    new = OmegaConf.to_container(compose(["curriculum=slow_first"]), resolve=True)
+    assert new["robots"]["restart"]["turn"] != PREDATES["robots.restart.turn"]  # the paper's
+    assert upgrade(copy.deepcopy(new)) == new  # a newer trial's values stay
+    old = copy.deepcopy(new)
+    for dotted in PREDATES:
+        _drop(old, dotted)
+    assert len(old["curriculum"]["stages"]) == 3
+    upgraded = upgrade(old)
+    for dotted, value in PREDATES.items():
+        *path, key = dotted.split(".")
+        nodes = [upgraded]
+        for part in path:
+            nodes = [
+                x for n in nodes for x in ([n[part]] if isinstance(n[part], dict) else n[part])
+            ]
+        assert [n[key] for n in nodes] == [value] * len(nodes), dotted
+    # the schema's own defaults are the table's
+    from mrbench.config.schema import StageCfg
+
+    for dotted, value in PREDATES.items():
+        top, rest = dotted.split(".", 1)
+        node = OmegaConf.structured(config.SCHEMAS[top])
+        if rest.startswith("stages."):
+            node, rest = OmegaConf.structured(StageCfg), rest.removeprefix("stages.")
+        assert OmegaConf.select(node, rest, throw_on_missing=True) == value, dotted

@@ -98,7 +98,7 @@ def test_the_layer_check_finds_an_import_that_points_up() -> None:
 
 def test_every_import_points_down_the_layers() -> None:
     graph = import_graph()
-    assert "mrbench.config.curriculum" in graph["mrbench.config"]  # the graph sees imports
+    assert "mrbench.config.schema" in graph["mrbench.store.runs"]  # the graph sees imports
     assert upward(graph) == []
 
 

@@ -28,10 +28,8 @@ from typing import Any, Final
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
-from mrbench.config.curriculum import HAND_OVER, Stage
+from mrbench.config.schema import PREDATES
 from mrbench.machine import choose_precision, cpu_info
-from mrbench.sim.arena import HEADINGS
-from mrbench.sim.rules import CONTACTS, ISLAND_PIXEL, RESTART_TURNS
 from mrbench.store.code import identity, resume_segments
 
 CHECKPOINTS_KEPT: Final[int] = 2
@@ -125,35 +123,22 @@ def retest_name(overrides: list[str]) -> str:
     return ",".join(sorted(overrides)) or AS_RUN
 
 
-_GAINED: Final = (  # (path, key, the value that keeps an older trial's world)
-    (("test",), "heading", HEADINGS[0]),
-    (("robots", "restart"), "turn", RESTART_TURNS[0]),
-    (("robots",), "contact", CONTACTS[0]),
-    (("camera", "pixels"), "island", ISLAND_PIXEL),
-    (("agent", "network"), "cover_all", False),
-    (("curriculum",), "hand_over", HAND_OVER[0]),
-)
-
-
 def upgrade(config: Any) -> Any:
-    """A stored config as the schema reads it now: keys the schema gained after the trial
-    ran get the value that keeps what it computed (curriculum.hand_over=last, each stage's
-    restart_epsilon=false, test.heading=clockwise, robots.restart.turn=road,
-    robots.contact=both, camera.pixels.island=63, agent.network.cover_all=false), so its
-    folder still resumes and pools with newer trials."""
+    """A stored config as the schema reads it now: each key the schema gained after the
+    trial ran gets the value that keeps what it computed (`config.schema.PREDATES`; a
+    stage's key goes into every stage), so its folder still resumes and pools with newer
+    trials."""
     if not isinstance(config, dict):
         return config
-    for path, key, value in _GAINED:
-        node = config
+    for dotted, value in PREDATES.items():
+        *path, key = dotted.split(".")
+        nodes = [config]
         for part in path:
-            node = node.get(part) if isinstance(node, dict) else None
-        if isinstance(node, dict):
-            node.setdefault(key, value)
-    curriculum = config.get("curriculum")
-    if isinstance(curriculum, dict):
-        for stage in curriculum.get("stages") or []:
-            if isinstance(stage, dict):
-                stage.setdefault("restart_epsilon", Stage.restart_epsilon)
+            nodes = [n.get(part) for n in nodes if isinstance(n, dict)]
+            nodes = [x for n in nodes for x in (n if isinstance(n, list) else [n])]
+        for node in nodes:
+            if isinstance(node, dict):
+                node.setdefault(key, value)
     return config
 
 
