@@ -9,8 +9,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from mrbench.report import collisions, confirm
+from mrbench.report import confirm
 from mrbench.report.aggregate import Condition, Experiment, TrialData
+from mrbench.report.verdicts import walls_then_robots
 
 AGENTS = {"slow": 0.5, "fast_1": 1.0, "fast_2": 1.0}
 WINDOWS = 80  # 40,000 steps of 500
@@ -93,8 +94,8 @@ def test_walls_and_contacts_falling_together_are_not_reproduced() -> None:
     it reproduced; the plan's (a) must not. Fails on an (a) that tests only that both
     fall, or that compares fall sizes instead of their timing."""
     exp = _store(contacts_at=0)
-    old = collisions.verdict_walls_then_robots(exp.conditions["curriculum=none,train.steps=40000"])
-    assert old[0] == "reproduced"
+    old = walls_then_robots(exp.conditions["curriculum=none,train.steps=40000"])
+    assert old.word == "reproduced"
     analysis = confirm.analyse(exp, confirmatory=True)
     assert analysis is not None
     by = {t.key: t for t in analysis.tests}

@@ -15,7 +15,8 @@ import yaml
 
 from mrbench.config import compose
 from mrbench.report.aggregate import ReportError, load
-from mrbench.report.summary import REPRODUCES, report, verdict_overtakes
+from mrbench.report.summary import REPRODUCES, report
+from mrbench.report.verdicts import overtakes, verdicts
 from mrbench.store.runs import stored_config
 
 AGENTS = "slow,fast_1,fast_2"
@@ -110,7 +111,7 @@ def store(tmp_path: Path) -> Path:
 def test_the_evaluation_noise_share_is_a_share(tmp_path: Path) -> None:
     # must catch: the ratio left unbounded (417 % of a variance), or the between-seed
     # variance taken from the last evaluations instead of the final scores
-    from mrbench.report.summary import evaluation_noise_share
+    from mrbench.report.measures import evaluation_noise_share
 
     for seed, last in ((0, [100, 150, 200]), (1, [200, 250, 300])):
         make_trial(tmp_path, "curriculum=none", seed, [1, 1, 1, 1], [1, 1, 1, 1], [0, *last])
@@ -295,7 +296,7 @@ def test_the_hand_over_table_gives_the_frozen_network_and_the_final_scores(
     store: Path, hand_over: str
 ) -> None:
     from mrbench.report import stages
-    from mrbench.report.summary import finals_by_seed
+    from mrbench.report.measures import finals_by_seed
 
     folder = store / "exp" / "curriculum=slow_first" / "seed=0"
     evals = pd.read_csv(folder / "eval.csv")
@@ -346,7 +347,7 @@ def test_the_variants_are_reported_beside_the_papers_conditions(tmp_path: Path) 
 
 def test_the_variants_final_scores_are_paired_with_the_same_seeds(tmp_path: Path) -> None:
     from mrbench.report import variants
-    from mrbench.report.summary import finals_by_seed
+    from mrbench.report.measures import finals_by_seed
 
     runs = tmp_path / "runs"
     # a final score is the mean of the last 3 three-robot evaluations
@@ -394,7 +395,7 @@ def test_the_variants_final_scores_are_paired_with_the_same_seeds(tmp_path: Path
 
 def test_the_trials_are_grouped_by_the_way_round_their_robots_drove_late(store: Path) -> None:
     from mrbench.report import stages
-    from mrbench.report.summary import finals_by_seed
+    from mrbench.report.measures import finals_by_seed
 
     ways = {("none", 0): "+++", ("none", 1): "−−−", ("slow_first", 0): "+++"}
     ways[("slow_first", 1)] = "+−+"
@@ -419,7 +420,7 @@ def test_the_trials_are_grouped_by_the_way_round_their_robots_drove_late(store: 
 
 def test_runs_without_progress_columns_have_no_direction_table(store: Path) -> None:
     from mrbench.report import stages
-    from mrbench.report.summary import finals_by_seed
+    from mrbench.report.measures import finals_by_seed
 
     exp = load([store])["exp"]
     assert stages.direction(exp, finals_by_seed(exp)).empty
@@ -453,14 +454,12 @@ def test_the_way_round_of_the_test_runs_is_read_from_the_trajectories(store: Pat
 
 
 def test_verdict_a_needs_both_halves_per_seed_and_counts_contacts_once(tmp_path: Path) -> None:
-    from mrbench.report.collisions import verdict_walls_then_robots
+    from mrbench.report.verdicts import walls_then_robots
 
     def verdict(walls: list[list[int]], robots: list[list[int]], name: str) -> str:
         for seed, (w, r) in enumerate(zip(walls, robots, strict=True)):
             make_trial(tmp_path / name, "curriculum=none", seed, w, r, [1, 1, 1])
-        return verdict_walls_then_robots(
-            load([tmp_path / name])["exp"].conditions["curriculum=none"]
-        )[0]
+        return walls_then_robots(load([tmp_path / name])["exp"].conditions["curriculum=none"]).word
 
     falls, flat, rises = [9, 3, 3], [4, 4, 4], [2, 6, 9]
     assert verdict([falls, falls], [[8, 8, 2], [8, 6, 0]], "both") == "reproduced"
@@ -612,9 +611,10 @@ def test_a_users_own_curriculum_is_coloured_labelled_sized_and_tested(
     assert figures.label(cond).startswith("fast_first, arena.corridor_width=1.2")
     assert figures.alone(cond) == "fast_1, fast_2"
     assert summary._stage_lengths(exp) == [60, 100]  # 6,000 and 10,000 times 0.01
-    (c,) = [v for v in summary.verdicts(exp, figures.overtake_table(exp)) if v[0][:3] == "(c)"]
-    assert c[0] == f"(c) the curriculum speeds learning up (`{name}`)"
-    assert c[1][1].startswith("P(curriculum learns faster) = 1.00")  # 300+ against 50–220
+    (c,) = [v for v in verdicts(exp, figures.overtake_table(exp)) if v.claim[:3] == "(c)"]
+    assert c.claim == f"(c) the curriculum speeds learning up (`{name}`)"
+    assert c.values["probability"] == 1.0  # 300+ against 50–220
+    assert (c.values["n_with"], c.values["n_without"]) == (2, 2)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         report(exp, tmp_path / "out")
@@ -633,16 +633,17 @@ def test_verdict_c_follows_the_seeds_learning_areas(
     tmp_path: Path, with_scores: list[int], without_scores: list[int], verdict: str
 ) -> None:
     """4 seeds against 4: Mann–Whitney's smallest two-sided p is 2/70 = 0.029 < 0.05."""
-    from mrbench.report.summary import verdict_curriculum
+    from mrbench.report.verdicts import curriculum
 
     for seed in range(4):
         make_trial(tmp_path, "curriculum=slow_first", seed, [1], [1], [with_scores[seed]])
         make_trial(tmp_path, "curriculum=none", seed, [1], [1], [without_scores[seed]])
     exp = load([tmp_path])["exp"]
-    got, numbers = verdict_curriculum(
-        exp.conditions["curriculum=slow_first"], exp.conditions["curriculum=none"]
-    )
-    assert got == verdict, numbers
+    got = curriculum(exp.conditions["curriculum=slow_first"], exp.conditions["curriculum=none"])
+    assert got.word == verdict, got.numbers
+    if verdict != "inconclusive":  # 4 against 4, all apart: P is 1 or 0, p = 2/70
+        assert got.values["p"] == pytest.approx(2 / 70)
+        assert got.values["probability"] == (1.0 if verdict == "reproduced" else 0.0)
 
 
 @pytest.mark.parametrize(
@@ -665,7 +666,7 @@ def test_verdict_b_by_hand(means: list[float], lows: list[float], verdict: str) 
             "overtakes_low": [*lows, 0.0, 0.0, 0.0],
         }
     )
-    assert verdict_overtakes(table)[0] == verdict
+    assert overtakes(table).word == verdict
 
 
 def test_the_paper_world_is_reported_beside_the_first_world(tmp_path: Path) -> None:

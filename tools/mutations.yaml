@@ -60,19 +60,19 @@
   tests:
   - tests/test_rules.py
 - name: verdict (c) reversed
-  path: mrbench/report/summary.py
-  old: '    return ("reproduced" if comp.probability > 0.5 else "not reproduced"), numbers'
-  new: '    return ("reproduced" if comp.probability < 0.5 else "not reproduced"), numbers'
+  path: mrbench/report/verdicts.py
+  old: '    word = "reproduced" if comp.probability > 0.5 else "not reproduced"'
+  new: '    word = "reproduced" if comp.probability < 0.5 else "not reproduced"'
   tests:
   - tests/test_report.py
 - name: verdict (a) always reproduced
-  path: mrbench/report/collisions.py
-  old: '    if walls and robots:'
+  path: mrbench/report/verdicts.py
+  old: '    if walls.low > 0 and robots.low > 0:'
   new: '    if True:'
   tests:
   - tests/test_report.py
 - name: verdict (b) reproduced on any mean
-  path: mrbench/report/summary.py
+  path: mrbench/report/verdicts.py
   old: '    if (lows > 0).any():'
   new: '    if (means >= 0).any():'
   tests:
@@ -334,13 +334,13 @@
   tests:
   - tests/test_report.py
 - name: verdict (c) ignores its p-value
-  path: mrbench/report/summary.py
+  path: mrbench/report/verdicts.py
   old: '    if np.isnan(comp.p_value) or comp.p_value >= settings().alpha:'
   new: '    if np.isnan(comp.p_value):'
   tests:
   - tests/test_report.py
 - name: verdict (b) not reproduced while robots still overtake
-  path: mrbench/report/summary.py
+  path: mrbench/report/verdicts.py
   old: '    if (means == 0).all():'
   new: '    if (lows <= 0).all():'
   tests:
@@ -541,7 +541,7 @@
   tests:
   - tests/test_heap.py
 - name: the evaluation noise's share of the seeds' variance left unbounded
-  path: mrbench/report/summary.py
+  path: mrbench/report/measures.py
   old: '    return min(within / between, 1.0)'
   new: '    return within / between'
   tests:

@@ -1,5 +1,6 @@
 """Collisions as events: a wall collision is one robot's, a robot–robot contact is one
-event however many robots it was charged to; and verdict (a) in the paper's own words.
+event however many robots it was charged to; by third of three-robot training, as verdict
+(a) reads them.
 
 Trials that store `contacts` (each contact once) give it exactly. The first world's
 trials predate it: they store `robot`, each contact once per robot charged, and charged
@@ -20,17 +21,6 @@ from mrbench.report.stats import Paired, paired
 
 PHASES: Final = ("first", "middle", "last")  # thirds of three-robot training
 JAMMED: Final = 0.9  # a window is jammed for a robot that collided on this share of its steps
-# §4.2, as the verdict reads it:
-PAPER_A: Final = (
-    '"The number of collisions with walls decreased at the beginning of learning, and the '
-    'number of collisions with other robots decreased after the middle stage of learning."'
-)
-CRITERION_A: Final = (
-    "per seed, collisions per window in each third of three-robot training; reproduced "
-    "when wall collisions fall from the first third to the middle one and robot contacts "
-    "from the middle third to the last one, each mean paired difference with its 95 % "
-    "bootstrap interval over seeds above 0"
-)
 
 
 def contacts(trial: TrialData) -> tuple[pd.Series, bool]:
@@ -95,35 +85,6 @@ def phase_test(cond: Condition) -> PhaseTest:
         paired(robots[:, 1], robots[:, 2]),
         all(contacts(t)[1] for t in cond.trials),
     )
-
-
-def _thirds(values: np.ndarray) -> str:
-    return " / ".join(f"{v:.1f}" for v in values.mean(axis=0))
-
-
-def _difference(p: Paired, n: int) -> str:
-    d = p.difference
-    return f"{d.value:+.1f} [{d.low:+.1f}, {d.high:+.1f}], lower on {p.wins} of {n} seeds"
-
-
-def verdict_walls_then_robots(cond: Condition | None) -> tuple[str, str]:
-    """Verdict (a): its criterion is `CRITERION_A`."""
-    if cond is None or len(cond.trials) < 2:
-        return "inconclusive", "needs the no-curriculum trials of at least 2 seeds"
-    test = phase_test(cond)
-    n = len(cond.trials)
-    unit = "contacts" if test.counted else "contacts (robot collisions / 2)"
-    numbers = (
-        f"per window by third, walls {_thirds(test.walls)}, robot {unit} "
-        f"{_thirds(test.robots)} (n = {n}); walls first − middle "
-        f"{_difference(test.walls_fall, n)}; robots middle − last "
-        f"{_difference(test.robots_fall, n)}"
-    )
-    walls, robots = test.walls_fall.difference.low > 0, test.robots_fall.difference.low > 0
-    if walls and robots:
-        return "reproduced", numbers
-    missing = [what for what, ok in (("walls", walls), ("robots", robots)) if not ok]
-    return f"not reproduced ({' and '.join(missing)} do not fall)", numbers
 
 
 def counterclockwise_share(trial: TrialData) -> float:

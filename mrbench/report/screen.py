@@ -10,11 +10,11 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from mrbench.report import collisions, stages
+from mrbench.report import collisions, stages, verdicts
 from mrbench.report.aggregate import Condition, Experiment
 from mrbench.report.stats import paired, smallest_p
 
-Finals = dict[str, dict[int, float]]  # condition → seed → final score (summary.finals_by_seed)
+Finals = dict[str, dict[int, float]]  # condition → seed → final score (measures.finals_by_seed)
 
 
 def _row(name: str, cond: Condition, seeds: list[int], finals: dict[int, float]) -> dict:
@@ -51,8 +51,8 @@ def table(
             rows.append(_row(f"first world (seeds of {reading})", base, seeds, theirs))
         mine = finals[cond.name]
         rows.append(_row(reading, cond, seeds, mine))
-        verdict, numbers = collisions.verdict_walls_then_robots(cond)
-        lines.append(f"- verdict (a), `{reading}`: **{verdict}**: {numbers}")
+        walls = verdicts.walls_then_robots(cond)
+        lines.append(f"- verdict (a), `{reading}`: **{walls.word}**: {walls.numbers}")
         if base is None or len(seeds) < 2:
             continue
         comp = paired(np.array([mine[s] for s in seeds]), np.array([theirs[s] for s in seeds]))

@@ -14,21 +14,21 @@ import pandas as pd
 
 from mrbench.machine.procs import alive
 from mrbench.report import (
-    collisions,
     confirm,
     figures,
+    measures,
     reasons,
     retests,
     screen,
     stages,
     variants,
+    verdicts,
     worlds,
 )
-from mrbench.report.aggregate import Condition, Experiment, TrialData
+from mrbench.report.aggregate import Experiment, TrialData
 from mrbench.report.settings import settings
 from mrbench.report.stats import (
     detectable_difference,
-    first_reaching,
     iqm,
     paired,
     prob_improvement,
@@ -117,69 +117,8 @@ def _values(exp: Experiment, key: str) -> str:
     return " / ".join(seen)
 
 
-def _last_evaluations(cond: Condition) -> list[pd.Series]:
-    """Per trial: the mean test-run steps of its last `final_evals` evaluations with all
-    robots."""
-    return [
-        figures.eval_means(t).query("~solo")["steps"].iloc[-settings().final_evals :]
-        for t in cond.trials
-    ]
-
-
-def final_scores(cond: Condition) -> np.ndarray:
-    """Per trial: the mean test-run steps of its last evaluations with all robots."""
-    return np.array([last.mean() for last in _last_evaluations(cond)])
-
-
-def evaluation_noise_share(cond: Condition) -> float:
-    """How much of the seeds' variance of final scores the spread between a trial's own
-    last evaluations explains: the variance of their mean, averaged over trials, over the
-    variance between the trials' final scores. A share, so at most 1: where the noise alone
-    predicts more variance than the seeds show, it explains all of it (NaN below two trials
-    or two evaluations, or where neither varies)."""
-    lasts = _last_evaluations(cond)
-    if len(lasts) < 2 or min(len(last) for last in lasts) < 2:
-        return float("nan")
-    within = float(np.mean([last.var(ddof=1) / len(last) for last in lasts]))
-    between = float(np.var(final_scores(cond), ddof=1))
-    if between <= 0:
-        return 1.0 if within > 0 else float("nan")
-    return min(within / between, 1.0)
-
-
 def _percent(share: float) -> str:
     return "– (cannot be split)" if np.isnan(share) else f"{100 * share:.0f} %"
-
-
-def finals_by_seed(exp: Experiment) -> dict[str, dict[int, float]]:
-    """condition → seed → final score (`final_scores`)."""
-    return {
-        c.name: dict(zip((t.seed for t in c.trials), final_scores(c), strict=True))
-        for c in exp.conditions.values()
-    }
-
-
-def learning_area(cond: Condition) -> np.ndarray:
-    """Per trial: `figures.area`, (c)'s measure (higher = faster)."""
-    return np.array([figures.area(t) for t in cond.trials])
-
-
-def steps_to_target(cond: Condition) -> dict[str, float]:
-    """Steps until the mean curve (over seeds) first reaches the target, both ways."""
-    df = pd.concat([figures.eval_means(t).assign(seed=t.seed) for t in cond.trials])
-    df = (
-        df[~df["solo"]]
-        .groupby("eval")
-        .agg(
-            env_step=("env_step", "first"),
-            multi_step=("multi_step", "first"),
-            steps=("steps", "mean"),
-        )
-    )
-    return {
-        axis: first_reaching(df[axis], df["steps"], settings().target_steps)
-        for axis in ("multi_step", "env_step")
-    }
 
 
 def _fmt_steps(x: float) -> str:
@@ -194,73 +133,6 @@ REPRODUCES: Final = (
     "across machines, so the verdicts and the statistics over seeds are the result, not any "
     "seed's own numbers."
 )
-
-
-# --- verdicts --------------------------------------------------------------------------
-
-
-PAPER_B: Final = (
-    '"The fast two robots acquired behavior to overtake the slow robot." (§5; '
-    '§4.1: "It is expected that the fast two robots acquire behavior to overtake the slow '
-    'robot.")'
-)
-CRITERION_B: Final = (
-    "overtakes per test run (a fast robot passing the slow one, both going clockwise; the "
-    "first world's trials, which lack `contacts` in train.csv, counted head-on crossings "
-    "too) over the late evaluations; reproduced when some condition's mean has its 95 % band over "
-    "seeds above 0, not reproduced when every condition's mean is 0"
-)
-PAPER_C: Final = (
-    '"From Figure 9, we can see that curriculum learning accelerates behavior learning."'
-)
-CRITERION_C: Final = (
-    "each seed's mean test-run steps over all three-robot evaluations (the area under its "
-    "Fig. 9 curve); reproduced when P(curriculum > no curriculum) > 0.5 with a two-sided "
-    "Mann–Whitney p below the report's alpha, not reproduced when < 0.5 with such a p"
-)
-
-
-def _band_edge(x: float) -> str:
-    return "none: one seed" if np.isnan(x) else f"{x:.2f}"
-
-
-def verdict_overtakes(table: pd.DataFrame) -> tuple[str, str]:
-    if table.empty:
-        return "inconclusive", "no evaluation with all robots"
-    late, n_late = [], settings().late
-    for _, rows in table.groupby("condition"):
-        part = rows.iloc[-n_late(len(rows)) :]
-        late.append(
-            f"{rows['condition'].iloc[0]}: {part['overtakes_mean'].mean():.2f} per test run "
-            f"(lower band {_band_edge(part['overtakes_low'].mean())})"
-        )
-    lows = table.groupby("condition").apply(
-        lambda r: r.iloc[-n_late(len(r)) :]["overtakes_low"].mean()
-    )
-    means = table.groupby("condition").apply(
-        lambda r: r.iloc[-n_late(len(r)) :]["overtakes_mean"].mean()
-    )
-    part = "third" if settings().late_part == 3 else f"1/{settings().late_part}"
-    numbers = f"late evaluations (last {part}): " + "; ".join(late)
-    if (lows > 0).any():
-        return "reproduced", numbers
-    if (means == 0).all():
-        return "not reproduced", numbers
-    return "inconclusive", numbers
-
-
-def verdict_curriculum(with_c: Condition | None, without: Condition | None) -> tuple[str, str]:
-    if with_c is None or without is None:
-        return "inconclusive", "needs both conditions"
-    comp = prob_improvement(learning_area(with_c), learning_area(without))
-    numbers = (
-        f"P(curriculum learns faster) = {comp.probability:.2f} "
-        f"(Mann–Whitney p = {comp.p_value:.3f}, n = {comp.n_x} vs {comp.n_y}) "
-        "on the mean test-run steps over all three-robot evaluations"
-    )
-    if np.isnan(comp.p_value) or comp.p_value >= settings().alpha:
-        return "inconclusive", numbers
-    return ("reproduced" if comp.probability > 0.5 else "not reproduced"), numbers
 
 
 def _power(with_c: np.ndarray, without: np.ndarray) -> str:
@@ -280,45 +152,6 @@ def _power(with_c: np.ndarray, without: np.ndarray) -> str:
         f"{100 * power:g} % power (normal approximation); the measured one would need "
         f"{needed:.0f} seeds per condition"
     )
-
-
-# name, (verdict, numbers), (the paper's words, criterion)
-Verdict = tuple[str, tuple[str, str], tuple[str, str]]
-
-
-def verdicts(exp: Experiment, overtakes: pd.DataFrame) -> list[Verdict]:
-    """The three verdicts of one experiment, each with the paper's words and its criterion;
-    `overtakes` is figures.overtake_table(exp)."""
-    with_c, without = exp.with_curriculum(), exp.without_curriculum()
-    several = without is None and any(
-        c.curriculum == settings().paper_conditions[0] for c in exp.conditions.values()
-    )
-    walls = (
-        collisions.verdict_walls_then_robots(without)
-        if not several  # several no-curriculum conditions, none of them the paper's (the screen)
-        else ("per condition", "several no-curriculum conditions: each in the screen section")
-    )
-    return [
-        (
-            "(a) wall collisions fall early, robot collisions after the middle stage",
-            walls,
-            (collisions.PAPER_A, collisions.CRITERION_A),
-        ),
-        (
-            "(b) fast robots overtake the slow one",
-            verdict_overtakes(overtakes),
-            (PAPER_B, CRITERION_B),
-        ),
-        *(
-            (
-                "(c) the curriculum speeds learning up"
-                + ("" if cond is with_c else f" (`{cond.name}`)"),
-                verdict_curriculum(cond, without),
-                (PAPER_C, CRITERION_C),
-            )
-            for cond in exp.curricula() or [None]
-        ),
-    ]
 
 
 # --- the document ----------------------------------------------------------------------
@@ -398,39 +231,39 @@ def write(
         "",
     ]
     for cond in exp.conditions.values():
-        reach = steps_to_target(cond)
+        reach = measures.steps_to_target(cond)
         lines.append(
-            f"- {figures.label(cond)}: IQM of final scores {iqm(final_scores(cond))}; "
+            f"- {figures.label(cond)}: IQM of final scores {iqm(measures.final_scores(cond))}; "
             f"mean curve reaches {settings().target_steps:g} steps at "
             f"{_fmt_steps(reach['multi_step'])} "
             f"three-robot steps, {_fmt_steps(reach['env_step'])} environment steps"
         )
-    without = exp.without_curriculum()
+    without, noise = exp.without_curriculum(), measures.evaluation_noise_share
     for with_c in exp.curricula() if without else []:
-        comp = prob_improvement(final_scores(with_c), final_scores(without))
+        comp = prob_improvement(measures.final_scores(with_c), measures.final_scores(without))
         which = "" if with_c is exp.with_curriculum() else f" (`{with_c.name}`)"
         lines.append(
             f"- P(curriculum > no curriculum){which} on final scores: {comp.probability:.2f} "
             f"(Mann–Whitney p = {comp.p_value:.3f})"
         )
-        lines.append(f"- {_power(final_scores(with_c), final_scores(without))}")
+        lines.append(f"- {_power(measures.final_scores(with_c), measures.final_scores(without))}")
         lines.append(
             f"- the spread between a trial's last {settings().final_evals} evaluations "
-            f"accounts for {_percent(evaluation_noise_share(with_c))} (with curriculum) "
-            f"and {_percent(evaluation_noise_share(without))} (without) of the variance of "
+            f"accounts for {_percent(noise(with_c))} (with curriculum) "
+            f"and {_percent(noise(without))} (without) of the variance of "
             "final scores between seeds: the rest is between the seeds' policies"
         )
     lines += ["", "## Verdicts", ""]
     lines += ["Each verdict tests the paper's own words by the criterion printed beside it.", ""]
-    for name, (verdict, numbers), (words, criterion) in verdicts(exp, overtakes):
-        lines.append(f"- {name}: **{verdict}**: {numbers}")
-        lines.append(f"  - the paper: {words}")
-        lines.append(f"  - criterion: {criterion}")
+    for verdict in verdicts.verdicts(exp, overtakes):
+        lines.append(f"- {verdict.claim}: **{verdict.word}**: {verdict.numbers}")
+        lines.append(f"  - the paper: {verdict.paper}")
+        lines.append(f"  - criterion: {verdict.criterion}")
     lines += _stage_section(exp)
     if any("world=" in c.name for c in exp.conditions.values()):
         base = paper if paper is not exp else None
-        base_finals = finals_by_seed(base) if base is not None else {}
-        lines += screen.section(exp, base, finals_by_seed(exp), base_finals)
+        base_finals = measures.finals_by_seed(base) if base is not None else {}
+        lines += screen.section(exp, base, measures.finals_by_seed(exp), base_finals)
     lines += _worlds_section(exp, others or {})
     if chosen:
         lines += ["", "## Drawn test runs (trajectory.png)", ""]
@@ -455,23 +288,20 @@ def _worlds_section(exp: Experiment, others: dict[str, Experiment]) -> list[str]
     rows = []
     for name, world in found.items():
         paper_conditions = [c for c in world.conditions.values() if world.is_paper(c)]
-        by_seed = finals_by_seed(world)
+        by_seed = measures.finals_by_seed(world)
         rows.append(
             worlds.World(
                 name=name,
-                finals={figures.label(c): str(iqm(final_scores(c))) for c in paper_conditions},
+                finals={
+                    figures.label(c): str(iqm(measures.final_scores(c))) for c in paper_conditions
+                },
                 by_seed={figures.label(c): by_seed[c.name] for c in paper_conditions},
-                verdicts=[
-                    (what, verdict, numbers)
-                    for what, (verdict, numbers), _ in verdicts(
-                        world, figures.overtake_table(world)
-                    )
-                ],
+                verdicts=verdicts.verdicts(world, figures.overtake_table(world)),
             )
         )
     if not rows:
         return []
-    finals = {name: finals_by_seed(world) for name, world in found.items()}
+    finals = {name: measures.finals_by_seed(world) for name, world in found.items()}
     return worlds.section(rows, found) + reasons.section(found, finals)
 
 
@@ -540,7 +370,7 @@ def _stage_section(exp: Experiment) -> list[str]:
 
 def _direction_section(exp: Experiment) -> list[str]:
     """The trials grouped by the way round the ring their robots ended up driving."""
-    finals = finals_by_seed(exp)
+    finals = measures.finals_by_seed(exp)
     table = stages.direction(exp, finals)
     if table.empty:
         return []
@@ -632,7 +462,7 @@ def _retest_section(exp: Experiment) -> list[str]:
 
 def _variants_section(exp: Experiment) -> list[str]:
     """The variants' final scores beside the paper's conditions on the same seeds."""
-    table = variants.side_by_side(exp, finals_by_seed(exp))
+    table = variants.side_by_side(exp, measures.finals_by_seed(exp))
     if table.empty:
         return []
     lines = [
@@ -670,7 +500,7 @@ def _stage_lengths(exp: Experiment) -> list[int]:
 
 def _hand_over_section(exp: Experiment, slow: str) -> list[str]:
     """Per seed: the network the slow robot is frozen with, and how the trial ends."""
-    table = stages.hand_over(exp, slow, finals_by_seed(exp))
+    table = stages.hand_over(exp, slow, measures.finals_by_seed(exp))
     if table.empty:
         return []
     lines = [

@@ -19,6 +19,7 @@ from mrbench.report import figures
 from mrbench.report.aggregate import Experiment
 from mrbench.report.settings import settings
 from mrbench.report.stats import paired, smallest_p
+from mrbench.report.verdicts import Verdict
 
 # The config keys whose values tell the worlds apart (conf/world/*.yaml).
 RULES: Final = (
@@ -36,7 +37,7 @@ class World:
     name: str  # the experiment, e.g. paper_world
     finals: dict[str, str]  # condition label → IQM of final scores, interval and n
     by_seed: dict[str, dict[int, float]]  # condition label → seed → final score
-    verdicts: list[tuple[str, str, str]]  # (name, verdict, numbers), (a) to (c)
+    verdicts: list[Verdict]  # (a) to (c)
 
 
 def rules(exp: Experiment) -> str:
@@ -81,9 +82,9 @@ def section(rows: list[World], exps: dict[str, Experiment]) -> list[str]:
     for label in dict.fromkeys(label for w in rows for label in w.finals):
         cells = [w.finals.get(label, "–") for w in rows]
         lines.append(f"| final score, {label} | " + " | ".join(cells) + " |")
-    for i, (name, _, _) in enumerate(rows[0].verdicts):
-        cells = [f"**{w.verdicts[i][1]}**" for w in rows]
-        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    for i, verdict in enumerate(rows[0].verdicts):
+        cells = [f"**{w.verdicts[i].word}**" for w in rows]
+        lines.append(f"| {verdict.claim} | " + " | ".join(cells) + " |")
     lines += ["", "Final score: IQM over seeds with its 95 % bootstrap interval.", ""]
     first = rows[0]
     for w in rows[1:]:
@@ -101,8 +102,8 @@ def section(rows: list[World], exps: dict[str, Experiment]) -> list[str]:
             )
     lines += ["", "The verdicts:", ""]
     for w in rows:
-        for name, verdict, numbers in w.verdicts:
-            lines.append(f"- `{w.name}` {name.split(' ')[0]} **{verdict}**: {numbers}")
+        for v in w.verdicts:
+            lines.append(f"- `{w.name}` {v.claim.split(' ')[0]} **{v.word}**: {v.numbers}")
     return lines
 
 
