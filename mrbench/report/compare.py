@@ -397,6 +397,19 @@ def compare(
     """MINE against REF, condition by condition, on the environment steps both cover
     (`steps`, if given: trials short of it are left out)."""
     mine, ref = _experiment(mine_path, "MINE"), _experiment(ref_path, "REF")
+    return compare_experiments(mine, ref, explicit, steps, (str(mine_path), str(ref_path)))
+
+
+def compare_experiments(
+    mine: Experiment,
+    ref: Experiment,
+    explicit: dict[str, str] | None = None,
+    steps: int | None = None,
+    paths: tuple[str, str] | None = None,
+) -> Comparison:
+    """`compare` on two loaded experiments; `paths` name them in refusals (their names by
+    default)."""
+    mine_path, ref_path = paths or (mine.name, ref.name)
     named, notes = pair_conditions(mine, ref, explicit or {})
     if not named:
         raise CompareError(
@@ -466,7 +479,7 @@ def _fmt(x: float) -> str:
     return "–" if np.isnan(x) else f"{x:.2f}"
 
 
-def markdown(result: Comparison, mine: Path, ref: Path) -> list[str]:
+def markdown(result: Comparison, mine: Path | str, ref: Path | str) -> list[str]:
     lines = [f"# `{mine}` against `{ref}`", ""]
     lines += [
         f"Rule: **{AGREES}** where the {EQUIVALENCE:.0%} t interval of the difference of "

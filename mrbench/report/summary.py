@@ -16,6 +16,7 @@ from mrbench.machine.procs import alive
 from mrbench.report import (
     confirm,
     figures,
+    fresh_seeds,
     measures,
     reasons,
     retests,
@@ -552,6 +553,9 @@ OWN_STEMS: Final = frozenset(
         "worlds",
         "summary",
         "plan_tests",
+        fresh_seeds.NAME,
+        "fig6_compare",
+        "fig9_compare",
     )
 )
 
@@ -584,6 +588,8 @@ def report(
         write(exp, tmp, over, chosen, paper, others)
         if exp.name == confirm.plan().experiment or exp.name in settings().paper_experiments:
             confirm.write(exp, tmp)
+        if exp.name == confirm.plan().experiment:
+            fresh_seeds.write(exp, others or {}, tmp)
         out.mkdir(exist_ok=True)
         made = {path.name for path in tmp.iterdir()}
         for path in out.iterdir():  # an earlier report's figure this one no longer draws
