@@ -1,4 +1,4 @@
-"""Shared fixtures: composed configs with the noise off, and worlds placed by hand."""
+"""Shared fixtures: composed configs with the noise off, and pybullet scenes placed by hand."""
 
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ from omegaconf import DictConfig
 
 from mrbench.config import compose
 from mrbench.sim.arena import Arena
-from mrbench.sim.world import World
+from mrbench.sim.scene import Scene
 
 NOISE_OFF = ["robots.noise.translation=0", "robots.noise.rotation_deg=0"]
 TINY: Final = ["+experiment=tiny"]  # conf/experiment/tiny.yaml: seconds a trial; -m: 4 trials
@@ -35,9 +35,9 @@ def mrbench(tmp: Path, *args: str, runs: Path | None = None) -> subprocess.Compl
 
 @pytest.fixture
 def first_at() -> Iterator:
-    """As `world_at`, in the first world (`world=first`: the restart turns toward the road,
+    """As `scene_at`, in the first world (`world=first`: the restart turns toward the road,
     a contact charges both robots), for the tests of its rules."""
-    yield from _worlds(compose([*NOISE_OFF, "world=first"]))
+    yield from _scenes(compose([*NOISE_OFF, "world=first"]))
 
 
 @pytest.fixture(scope="session")
@@ -46,33 +46,33 @@ def cfg() -> DictConfig:
     return compose(NOISE_OFF)
 
 
-def world_builder(cfg: DictConfig) -> tuple[Callable[..., World], list[World]]:
-    """A function that builds worlds of `cfg` placed at given poses, and the list of them
+def scene_builder(cfg: DictConfig) -> tuple[Callable[..., Scene], list[Scene]]:
+    """A function that builds scenes of `cfg` placed at given poses, and the list of them
     (for closing)."""
-    made: list[World] = []
+    made: list[Scene] = []
 
-    def build(poses: list[tuple[float, float, float]], agents: list[str] | None = None) -> World:
+    def build(poses: list[tuple[float, float, float]], agents: list[str] | None = None) -> Scene:
         names = agents or list(cfg.robots.agents)[: len(poses)]
-        world = World(Arena.from_config(cfg.arena), cfg.robots, cfg.camera, names)
-        world.place(np.array(poses, dtype=np.float64))
-        made.append(world)
-        return world
+        scene = Scene(Arena.from_config(cfg.arena), cfg.robots, cfg.camera, names)
+        scene.place(np.array(poses, dtype=np.float64))
+        made.append(scene)
+        return scene
 
     return build, made
 
 
 @pytest.fixture
-def world_at(cfg: DictConfig) -> Iterator:
-    """Build a world of the named agents placed at the given poses; closed after the test."""
-    yield from _worlds(cfg)
+def scene_at(cfg: DictConfig) -> Iterator:
+    """Build a scene of the named agents placed at the given poses; closed after the test."""
+    yield from _scenes(cfg)
 
 
-def _worlds(cfg: DictConfig) -> Iterator:
-    """`world_builder`'s builder, and every world it made closed afterwards."""
-    build, made = world_builder(cfg)
+def _scenes(cfg: DictConfig) -> Iterator:
+    """`scene_builder`'s builder, and every scene it made closed afterwards."""
+    build, made = scene_builder(cfg)
     yield build
-    for world in made:
-        world.close()
+    for scene in made:
+        scene.close()
 
 
 @pytest.fixture(scope="session")

@@ -11,8 +11,8 @@ import pytest
 from mrbench.config import compose
 from mrbench.sim.arena import Arena
 from mrbench.sim.optics import vertical_fov_deg
-from mrbench.sim.world import World
-from tests.conftest import NOISE_OFF, world_builder
+from mrbench.sim.scene import Scene
+from tests.conftest import NOISE_OFF, scene_builder
 
 ROAD, ROBOT, OTHER = 255, 127, 0
 BACKENDS = pytest.mark.parametrize("backend", ["pybullet", "raycast"])
@@ -20,11 +20,11 @@ BACKENDS = pytest.mark.parametrize("backend", ["pybullet", "raycast"])
 
 @pytest.fixture
 def world_on(backend: str) -> Iterator:
-    """Like `world_at`, with the camera backend of the test's parameter."""
-    build, made = world_builder(compose([*NOISE_OFF, f"camera={backend}"]))
+    """Like `scene_at`, with the camera backend of the test's parameter."""
+    build, made = scene_builder(compose([*NOISE_OFF, f"camera={backend}"]))
     yield build
-    for world in made:
-        world.close()
+    for scene in made:
+        scene.close()
 
 
 def test_horizontal_fov_converts_to_pybullets_vertical() -> None:
@@ -38,15 +38,15 @@ def _robot_columns_at(angle_deg: float, backend: str) -> np.ndarray:
     """Columns where a robot 1 m from the camera, `angle_deg` left of its axis, shows."""
     big = ["arena.outer_length=12", "arena.outer_width=12", f"camera={backend}"]
     cfg = compose([*NOISE_OFF, *big])
-    world = World(Arena.from_config(cfg.arena), cfg.robots, cfg.camera, ["slow", "fast_1"])
+    scene = Scene(Arena.from_config(cfg.arena), cfg.robots, cfg.camera, ["slow", "fast_1"])
     try:
         observer = np.array([-3.0, -3.5, 0.0])
-        eye = observer[:2] + np.array([world.radius + cfg.camera.mount_gap, 0.0])  # facing +x
+        eye = observer[:2] + np.array([scene.radius + cfg.camera.mount_gap, 0.0])  # facing +x
         a = math.radians(angle_deg)
-        world.place(np.array([observer, [eye[0] + math.cos(a), eye[1] + math.sin(a), 0.0]]))
-        return np.flatnonzero(np.any(world.images()[0] == ROBOT, axis=0))
+        scene.place(np.array([observer, [eye[0] + math.cos(a), eye[1] + math.sin(a), 0.0]]))
+        return np.flatnonzero(np.any(scene.images()[0] == ROBOT, axis=0))
     finally:
-        world.close()
+        scene.close()
 
 
 @BACKENDS
@@ -67,8 +67,8 @@ def test_the_view_spans_120_degrees_horizontally(backend: str) -> None:
 
 @BACKENDS
 def test_straight_corridor_looks_symmetric(world_on) -> None:
-    world = world_on([(-0.6, 0.6, 0.0)], ["slow"])  # centre line, looking down the top straight
-    image = world.images()[0]  # (27, 48) uint8
+    scene = world_on([(-0.6, 0.6, 0.0)], ["slow"])  # centre line, looking down the top straight
+    image = scene.images()[0]  # (27, 48) uint8
     assert set(np.unique(image)) <= {ROAD, OTHER}
     # The tiny renderer samples column u at x = u: the axis of symmetry is column 24.
     near = image[12:, 1:]  # the near field; the far end of the straight turns right
@@ -80,8 +80,8 @@ def test_straight_corridor_looks_symmetric(world_on) -> None:
 
 @BACKENDS
 def test_robot_ahead_is_grey_in_the_middle_columns(world_on) -> None:
-    world = world_on([(-0.6, 0.6, 0.0), (-0.1, 0.6, 0.0)], ["slow", "fast_1"])
-    image = world.images()[0]
+    scene = world_on([(-0.6, 0.6, 0.0), (-0.1, 0.6, 0.0)], ["slow", "fast_1"])
+    image = scene.images()[0]
     columns = np.flatnonzero(np.any(image == ROBOT, axis=0))
     assert len(columns) >= 4
     assert abs(columns.mean() - 24) <= 1.0
@@ -90,12 +90,12 @@ def test_robot_ahead_is_grey_in_the_middle_columns(world_on) -> None:
 
 @BACKENDS
 def test_a_robot_never_sees_its_own_body(world_on) -> None:
-    world = world_on([(0.0, 0.6, 0.0)], ["slow"])  # alone: any 127 pixel would be itself
+    scene = world_on([(0.0, 0.6, 0.0)], ["slow"])  # alone: any 127 pixel would be itself
     rng = np.random.default_rng(0)
     for _ in range(60):
         while True:
             x, y = rng.uniform([-1.4, -0.9], [1.4, 0.9])
-            if world.arena.clearance(np.array([x, y])) > world.radius:
+            if scene.arena.clearance(np.array([x, y])) > scene.radius:
                 break
-        world.place(np.array([[x, y, rng.uniform(-math.pi, math.pi)]]))
-        assert not np.any(world.images()[0] == ROBOT)
+        scene.place(np.array([[x, y, rng.uniform(-math.pi, math.pi)]]))
+        assert not np.any(scene.images()[0] == ROBOT)

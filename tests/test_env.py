@@ -110,7 +110,7 @@ def test_a_test_run_ends_where_the_robot_hit_without_a_restart() -> None:
     env = make_env(NOISE_OFF, mode="test")
     env.reset(seed=0)
     for _ in range(60):
-        before = {a: env.world.poses[i].copy() for i, a in enumerate(env.agents)}
+        before = {a: env.scene.poses[i].copy() for i, a in enumerate(env.agents)}
         _, _, terms, _, infos = env.step({a: 4 for a in env.agents})
         if any(terms.values()):
             break

@@ -108,7 +108,7 @@ def test_the_report_and_the_recorder_do_not_load_the_simulator() -> None:
     code = (
         "import sys, mrbench.report.summary, mrbench.report.figures, mrbench.view.record, "
         "mrbench.store.archive, mrbench.view.video; "
-        "print(sorted(m for m in ('pybullet', 'mrbench.env.multi_robot', 'mrbench.sim.world') "
+        "print(sorted(m for m in ('pybullet', 'mrbench.env.multi_robot', 'mrbench.sim.scene') "
         "if m in sys.modules))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)

@@ -11,7 +11,7 @@ from mrbench.config import compose
 from mrbench.env.multi_robot import MultiRobotEnv
 from mrbench.sim.arena import Arena
 from mrbench.sim.raycast import RaycastCamera, others_of
-from mrbench.sim.world import World, images_of
+from mrbench.sim.scene import Scene, images_of
 
 
 def _scenes(arena: Arena, radius: float, n: int, robots: int, seed: int) -> list[np.ndarray]:
@@ -33,19 +33,19 @@ def _scenes(arena: Arena, radius: float, n: int, robots: int, seed: int) -> list
 @pytest.mark.parametrize(("arena", "scenes"), [("ring", 300), ("oval", 100)])
 def test_agrees_with_pybullet_on_random_scenes(arena: str, scenes: int) -> None:
     cfg = compose([f"arena={arena}", "camera=pybullet"])
-    world = World(Arena.from_config(cfg.arena), cfg.robots, cfg.camera)
-    ray = RaycastCamera(cfg.camera, world.arena, world.radius, world.height)
+    scene = Scene(Arena.from_config(cfg.arena), cfg.robots, cfg.camera)
+    ray = RaycastCamera(cfg.camera, scene.arena, scene.radius, scene.height)
     try:
         same = total = 0
         kinds = set()
-        for poses in _scenes(world.arena, world.radius, scenes, 3, seed=1):
-            world.place(poses)
-            reference, cast = world.images(), ray.images(poses)
+        for poses in _scenes(scene.arena, scene.radius, scenes, 3, seed=1):
+            scene.place(poses)
+            reference, cast = scene.images(), ray.images(poses)
             same += int(np.count_nonzero(reference == cast))
             total += reference.size
             kinds |= set(np.unique(cast).tolist())
     finally:
-        world.close()
+        scene.close()
     assert kinds == {0, 127, 255}  # the scenes show road, robots and walls
     assert same / total >= 0.995  # measured: ring 99.97 %, oval 99.92 %
 
@@ -53,13 +53,13 @@ def test_agrees_with_pybullet_on_random_scenes(arena: str, scenes: int) -> None:
 def test_sampling_offsets_are_pybullets() -> None:
     """One pixel off loses the agreement (it is not luck)."""
     cfg = compose(["camera=pybullet"])
-    world = World(Arena.from_config(cfg.arena), cfg.robots, cfg.camera, ["slow"])
-    ray = RaycastCamera(cfg.camera, world.arena, world.radius, world.height)
+    scene = Scene(Arena.from_config(cfg.arena), cfg.robots, cfg.camera, ["slow"])
+    ray = RaycastCamera(cfg.camera, scene.arena, scene.radius, scene.height)
     try:
-        world.place(np.array([[-0.6, 0.6, 0.0]]))  # down the top straight
-        reference = world.images()[0]
+        scene.place(np.array([[-0.6, 0.6, 0.0]]))  # down the top straight
+        reference = scene.images()[0]
     finally:
-        world.close()
+        scene.close()
     cast = ray.images(np.array([[-0.6, 0.6, 0.0]]))[0]
     assert np.mean(cast == reference) >= 0.998
     shifted = np.roll(cast, 1, axis=0)
@@ -70,12 +70,12 @@ def test_the_backend_is_a_config_choice_and_worlds_render_together() -> None:
     cfg = compose(["camera=raycast"])
     envs = [MultiRobotEnv(cfg, mode="test") for _ in range(3)]
     try:
-        assert all(isinstance(env.world.camera, RaycastCamera) for env in envs)
+        assert all(isinstance(env.scene.camera, RaycastCamera) for env in envs)
         for j, env in enumerate(envs):
             env.reset(seed=j)
-        together = images_of([env.world for env in envs])
+        together = images_of([env.scene for env in envs])
         for env, images in zip(envs, together, strict=True):
-            np.testing.assert_array_equal(images, env.world.images())
+            np.testing.assert_array_equal(images, env.scene.images())
     finally:
         for env in envs:
             env.close()
@@ -107,12 +107,12 @@ def test_a_camera_above_the_tops_is_refused_for_raycast_only() -> None:
 def test_culling_robots_outside_the_view_cone_changes_no_pixel(arena: str) -> None:
     """Only (image, robot) pairs some ray can meet are ray-cast: the same images as all."""
     cfg = compose([f"arena={arena}"])
-    world = World(Arena.from_config(cfg.arena), cfg.robots, cfg.camera)
-    world.close()
-    ray = RaycastCamera(cfg.camera, world.arena, world.radius, world.height)
-    uncut = RaycastCamera(cfg.camera, world.arena, world.radius, world.height)
+    scene = Scene(Arena.from_config(cfg.arena), cfg.robots, cfg.camera)
+    scene.close()
+    ray = RaycastCamera(cfg.camera, scene.arena, scene.radius, scene.height)
+    uncut = RaycastCamera(cfg.camera, scene.arena, scene.radius, scene.height)
     uncut.half_angle = uncut.reach = math.inf  # every pair
-    poses = np.concatenate(_scenes(world.arena, world.radius, 200, 3, seed=2))  # (600, 3)
+    poses = np.concatenate(_scenes(scene.arena, scene.radius, 200, 3, seed=2))  # (600, 3)
     others = np.concatenate([others_of(p) for p in np.split(poses, 200)])
     culled = ray.render(poses, others)
     np.testing.assert_array_equal(culled, uncut.render(poses, others))

@@ -16,8 +16,8 @@ from mrbench.env.multi_robot import MultiRobotEnv
 from mrbench.learn.network import QNetwork
 from mrbench.sim import optics
 from mrbench.sim.arena import Arena
-from mrbench.sim.world import AHEAD_BLOCKED, World
-from tests.conftest import NOISE_OFF, world_builder
+from mrbench.sim.scene import AHEAD_BLOCKED, Scene
+from tests.conftest import NOISE_OFF, scene_builder
 
 TOP = 0.6  # the top straight's centre line (y); clockwise there is +x
 
@@ -25,10 +25,10 @@ TOP = 0.6  # the top straight's centre line (y); clockwise there is +x
 @pytest.fixture
 def maker_at() -> Iterator:
     """Worlds with `robots.contact=maker`, placed by hand, noise off."""
-    build, made = world_builder(compose([*NOISE_OFF, "robots.contact=maker"]))
+    build, made = scene_builder(compose([*NOISE_OFF, "robots.contact=maker"]))
     yield build
-    for world in made:
-        world.close()
+    for scene in made:
+        scene.close()
 
 
 # --- who a contact is charged to --------------------------------------------------------
@@ -39,25 +39,25 @@ def maker_at() -> Iterator:
 def test_a_rear_end_is_charged_to_the_robot_behind(maker_at) -> None:
     # fast_1 0.23 m behind slow: 0.048 forward → 0.182 from where slow stood (< 0.22);
     # slow's 0.024 forward takes it away from fast_1.
-    world = maker_at([(0.0, TOP, 0.0), (-0.23, TOP, 0.0)], ["slow", "fast_1"])
-    assert world.step(np.array([0, 0]), None) == [None, "robot"]
-    assert world.contacts == [(0, 1, (1,))]
-    np.testing.assert_allclose(world.poses[:, 0], [0.024, -0.23])  # slow's move stands
+    scene = maker_at([(0.0, TOP, 0.0), (-0.23, TOP, 0.0)], ["slow", "fast_1"])
+    assert scene.step(np.array([0, 0]), None) == [None, "robot"]
+    assert scene.contacts == [(0, 1, (1,))]
+    np.testing.assert_allclose(scene.poses[:, 0], [0.024, -0.23])  # slow's move stands
 
 
 def test_a_side_contact_is_charged_to_the_robot_that_turned_in(maker_at) -> None:
     # abreast 0.23 m apart; fast_1 (above) heads 20° toward fast_2, which goes straight on
     yaw = math.radians(-20)
-    world = maker_at([(0.0, TOP + 0.115, yaw), (0.0, TOP - 0.115, 0.0)], ["fast_1", "fast_2"])
-    assert world.step(np.array([0, 0]), None) == ["robot", None]
-    assert world.contacts == [(0, 1, (0,))]
+    scene = maker_at([(0.0, TOP + 0.115, yaw), (0.0, TOP - 0.115, 0.0)], ["fast_1", "fast_2"])
+    assert scene.step(np.array([0, 0]), None) == ["robot", None]
+    assert scene.contacts == [(0, 1, (0,))]
 
 
 def test_a_head_on_contact_is_charged_to_both(maker_at) -> None:
     # 0.26 m apart head on: each move alone leaves 0.212 m (< 0.22)
-    world = maker_at([(-0.13, TOP, 0.0), (0.13, TOP, math.pi)], ["fast_1", "fast_2"])
-    assert world.step(np.array([0, 0]), None) == ["robot", "robot"]
-    assert world.contacts == [(0, 1, (0, 1))]
+    scene = maker_at([(-0.13, TOP, 0.0), (0.13, TOP, math.pi)], ["fast_1", "fast_2"])
+    assert scene.step(np.array([0, 0]), None) == ["robot", "robot"]
+    assert scene.contacts == [(0, 1, (0, 1))]
 
 
 def test_a_move_alone_into_where_the_other_stood_decides_before_closing_in(maker_at) -> None:
@@ -65,16 +65,16 @@ def test_a_move_alone_into_where_the_other_stood_decides_before_closing_in(maker
     and a little toward it, which closes the gap but alone would leave 0.265 m to where
     fast_2 stood. Only fast_2 made the contact. Fails on a rule that charges every robot
     that closed in (both here), skipping the move-alone test."""
-    world = maker_at([(0.0, TOP, 0.0), (0.27, TOP, math.pi)], ["fast_1", "fast_2"])
+    scene = maker_at([(0.0, TOP, 0.0), (0.27, TOP, math.pi)], ["fast_1", "fast_2"])
     final = np.array([(0.01, TOP + 0.05, 0.0), (0.21, TOP, math.pi)])
     assert np.linalg.norm(final[0, :2] - final[1, :2]) < 0.22  # they touch
-    assert world._makers(0, 1, final, np.array([False, False])) == (1,)
+    assert scene._makers(0, 1, final, np.array([False, False])) == (1,)
 
 
 def test_under_both_the_rear_end_charges_both_and_still_names_its_maker(first_at) -> None:
-    world = first_at([(0.0, TOP, 0.0), (-0.23, TOP, 0.0)], ["slow", "fast_1"])
-    assert world.step(np.array([0, 0]), None) == ["robot", "robot"]
-    assert world.contacts == [(0, 1, (1,))]
+    scene = first_at([(0.0, TOP, 0.0), (-0.23, TOP, 0.0)], ["slow", "fast_1"])
+    assert scene.step(np.array([0, 0]), None) == ["robot", "robot"]
+    assert scene.contacts == [(0, 1, (1,))]
 
 
 def test_in_training_only_the_maker_gets_d_and_restarts() -> None:
@@ -82,7 +82,7 @@ def test_in_training_only_the_maker_gets_d_and_restarts() -> None:
     env = MultiRobotEnv(cfg, mode="train", agents=["slow", "fast_1"])
     try:
         env.reset(seed=0)
-        env.world.place(np.array([(0.0, TOP, 0.0), (-0.23, TOP, 0.0)]))
+        env.scene.place(np.array([(0.0, TOP, 0.0), (-0.23, TOP, 0.0)]))
         _, rewards, _, _, infos = env.step({"slow": 0, "fast_1": 0})
         assert rewards["fast_1"] == cfg.reward.collision
         assert rewards["slow"] != cfg.reward.collision
@@ -111,7 +111,7 @@ def _restarts(turn: str, camera: str, points: int) -> np.ndarray:
     headings at `points` places along the ring × 3 across the corridor."""
     cfg = compose([f"robots.restart.turn={turn}", f"camera={camera}"])
     arena = Arena.from_config(cfg.arena)
-    world = World(arena, cfg.robots, cfg.camera, ["slow"])
+    scene = Scene(arena, cfg.robots, cfg.camera, ["slow"])
     off = []
     try:
         for s in np.linspace(0, arena.length, points, endpoint=False):
@@ -119,13 +119,13 @@ def _restarts(turn: str, camera: str, points: int) -> np.ndarray:
             for lateral in (-0.25, 0.0, 0.25):  # toward the outer wall is +
                 px, py = x - lateral * math.sin(yaw), y + lateral * math.cos(yaw)
                 for heading in np.linspace(-math.pi, math.pi, 24, endpoint=False):
-                    world.place(np.array([[px, py, heading]]))
-                    world.restart(0)
-                    hx, hy, h = world.poses[0]
+                    scene.place(np.array([[px, py, heading]]))
+                    scene.restart(0)
+                    hx, hy, h = scene.poses[0]
                     d = h - _clockwise_tangent(arena, hx, hy)
                     off.append(math.degrees((d + math.pi) % (2 * math.pi) - math.pi))
     finally:
-        world.close()
+        scene.close()
     return np.abs(np.array(off))
 
 
@@ -146,13 +146,13 @@ def test_the_clockwise_restart_looks_down_the_corridor() -> None:
     smallest such turn, 120°, which looks at the island's wall. Fails on a restart that
     ignores the road ahead."""
     cfg = compose([*NOISE_OFF, "robots.restart.turn=clockwise"])
-    world = World(Arena.from_config(cfg.arena), cfg.robots, cfg.camera, ["slow"])
+    scene = Scene(Arena.from_config(cfg.arena), cfg.robots, cfg.camera, ["slow"])
     try:
-        world.place(np.array([[-0.4, -0.6, math.pi / 2]]))
-        world.restart(0)
-        x, y, yaw = world.poses[0]
+        scene.place(np.array([[-0.4, -0.6, math.pi / 2]]))
+        scene.restart(0)
+        x, y, yaw = scene.poses[0]
     finally:
-        world.close()
+        scene.close()
     assert (x, y) == pytest.approx((-0.4, -0.7))
     assert math.degrees(yaw) == pytest.approx(150.0)
 
@@ -174,7 +174,7 @@ def test_the_restart_looks_ahead_over_the_bodys_width() -> None:
 JAM = [(-0.647, -0.32, 137.0), (-0.443, -0.405, 144.0), (-0.244, -0.31, -164.0)]
 
 
-@pytest.mark.parametrize("builder", ["first_at", "world_at"])
+@pytest.mark.parametrize("builder", ["first_at", "scene_at"])
 def test_a_restart_that_cannot_back_up_still_turns(
     builder: str, request: pytest.FixtureRequest
 ) -> None:
@@ -203,7 +203,7 @@ def test_the_recorded_jam_frees_itself_in_training(action: int) -> None:
     env = MultiRobotEnv(cfg, mode="train", agents=["fast_1", "slow", "fast_2"])
     try:
         env.reset(seed=0)
-        env.world.place(np.array([(x, y, math.radians(yaw)) for x, y, yaw in JAM]))
+        env.scene.place(np.array([(x, y, math.radians(yaw)) for x, y, yaw in JAM]))
         free = []
         for _ in range(20):
             _, _, _, _, infos = env.step(dict.fromkeys(env.agents, action))
@@ -213,19 +213,19 @@ def test_the_recorded_jam_frees_itself_in_training(action: int) -> None:
     assert not free[0] and any(free)
 
 
-def test_a_robot_ahead_is_no_wall_to_the_restart(world_at) -> None:
+def test_a_robot_ahead_is_no_wall_to_the_restart(scene_at) -> None:
     """fast_1 0.23 m behind slow on the top straight's centre line, heading clockwise: it
     backs up to x = -0.4, where slow fills most of the bottom row it would drive over, and turns
     -30°, the smallest turn with the island on the right. Fails on a look ahead that counts
     robots as walls (it turns -60°, toward the island)."""
-    world = world_at([(-0.3, TOP, 0.0), (-0.07, TOP, 0.0)], ["fast_1", "slow"])
-    world.restart(0)
-    assert world.poses[0, :2] == pytest.approx((-0.4, TOP))
-    facing = world.poses.copy()
+    scene = scene_at([(-0.3, TOP, 0.0), (-0.07, TOP, 0.0)], ["fast_1", "slow"])
+    scene.restart(0)
+    assert scene.poses[0, :2] == pytest.approx((-0.4, TOP))
+    facing = scene.poses.copy()
     facing[0, 2] = 0.0
-    row = world.camera.raw_views(facing[None], 0)[0, -1, world.ahead]  # (16,) uint8
-    assert np.mean(row == world.robot_value) > AHEAD_BLOCKED  # 11 of 16: blocked, were it a wall
-    assert math.degrees(world.poses[0, 2]) == pytest.approx(-30.0)
+    row = scene.camera.raw_views(facing[None], 0)[0, -1, scene.ahead]  # (16,) uint8
+    assert np.mean(row == scene.robot_value) > AHEAD_BLOCKED  # 11 of 16: blocked, were it a wall
+    assert math.degrees(scene.poses[0, 2]) == pytest.approx(-30.0)
 
 
 def test_the_clockwise_restart_reads_the_pybullet_camera_too() -> None:
@@ -236,37 +236,37 @@ def test_the_clockwise_restart_reads_the_pybullet_camera_too() -> None:
 @pytest.mark.parametrize("camera", ["raycast", "pybullet"])
 def test_the_island_has_its_own_colour_only_in_the_raw_image(camera: str) -> None:
     cfg = compose([f"camera={camera}"])
-    world = World(Arena.from_config(cfg.arena), cfg.robots, cfg.camera, ["slow"])
+    scene = Scene(Arena.from_config(cfg.arena), cfg.robots, cfg.camera, ["slow"])
     try:
         # on the top straight heading clockwise: the island lies on the image's right
-        world.place(np.array([[-0.3, TOP, 0.0]]))
-        raw = world.camera.raw_views(world.poses[None], 0)[0]  # (H, W) uint8
-        image = world.images()[0]
+        scene.place(np.array([[-0.3, TOP, 0.0]]))
+        raw = scene.camera.raw_views(scene.poses[None], 0)[0]  # (H, W) uint8
+        image = scene.images()[0]
         island = raw == cfg.camera.pixels.island
         half = raw.shape[1] // 2
         assert island[:, half:].sum() > 50 and island[:, :half].sum() == 0
         assert not np.any(image == cfg.camera.pixels.island)  # the DQN sees three values
         np.testing.assert_array_equal(np.where(island, cfg.camera.pixels.other, raw), image)
     finally:
-        world.close()
+        scene.close()
 
 
 def test_the_raw_images_of_both_cameras_agree() -> None:
-    worlds = []
+    scenes = []
     for camera in ("raycast", "pybullet"):
         cfg = compose([f"camera={camera}"])
-        worlds.append(World(Arena.from_config(cfg.arena), cfg.robots, cfg.camera, ["slow"]))
+        scenes.append(Scene(Arena.from_config(cfg.arena), cfg.robots, cfg.camera, ["slow"]))
     try:
         rng = np.random.default_rng(0)
-        arena = worlds[0].arena
+        arena = scenes[0].arena
         poses = [arena.centre_pose(float(s)) for s in rng.uniform(0, arena.length, 20)]
         views = np.array([(*p[:2], p[2] + rng.uniform(-math.pi, math.pi)) for p in poses])
-        raw = [w.camera.raw_views(views[:, None], 0) for w in worlds]  # (20, H, W) each
+        raw = [w.camera.raw_views(views[:, None], 0) for w in scenes]  # (20, H, W) each
         assert np.mean(raw[0] == raw[1]) >= 0.99
         assert np.any(raw[0] == cfg.camera.pixels.island)
     finally:
-        for world in worlds:
-            world.close()
+        for scene in scenes:
+            scene.close()
 
 
 def test_the_island_colour_must_differ_from_the_three_values() -> None:

@@ -1,4 +1,4 @@
-# Named mutations of the world, the learner, the trial loop, the metrics and the verdicts:
+# Named mutations of the simulation, the learner, the trial loop, the metrics and the verdicts:
 # each one small wrong change (`old`, which must occur exactly once in `path`, becomes
 # `new`), against the tests that should notice it. `make mutate` (tools/mutations.py) runs
 # them all and writes reports/dev/mutations.json. `equivalent: WHY` marks a mutation judged
@@ -12,7 +12,7 @@
   - tests/test_dqn.py
 - name: a collision in training is never restarted
   path: mrbench/env/multi_robot.py
-  old: '                    self.world.restart(i)'
+  old: '                    self.scene.restart(i)'
   new: '                    pass'
   tests:
   - tests/test_env.py
@@ -42,19 +42,19 @@
   tests:
   - tests/test_rules.py
 - name: the restart turns away from the road
-  path: mrbench/sim/world.py
+  path: mrbench/sim/scene.py
   old: '            turn = self.rotate if left > right else -self.rotate  # ties turn clockwise'
   new: '            turn = -self.rotate if left > right else self.rotate'
   tests:
-  - tests/test_world.py
+  - tests/test_scene.py
 - name: the clockwise restart reads the island on the left
-  path: mrbench/sim/world.py
+  path: mrbench/sim/scene.py
   old: '        score = np.where((left == 0) & (right > 0), road, -1e9 + right - left)'
   new: '        score = np.where((right == 0) & (left > 0), road, -1e9 + left - right)'
   tests:
   - tests/test_rules.py
 - name: a contact is charged to both under maker
-  path: mrbench/sim/world.py
+  path: mrbench/sim/scene.py
   old: '                charged = makers if self.contact == "maker" else (int(i), int(j))'
   new: '                charged = (int(i), int(j))'
   tests:
@@ -221,38 +221,38 @@
   tests:
   - tests/test_kinematics.py
 - name: a wall is hit only at the robot's centre
-  path: mrbench/sim/world.py
+  path: mrbench/sim/scene.py
   old: '        wall = self.arena.clearance(proposed[:, :2]) < self.radius  # (N,)'
   new: '        wall = self.arena.clearance(proposed[:, :2]) < 0  # (N,)'
   tests:
-  - tests/test_world.py
+  - tests/test_scene.py
 - name: robots touch at one radius apart
-  path: mrbench/sim/world.py
+  path: mrbench/sim/scene.py
   old: np.triu(gaps < 2 * self.radius)
   new: np.triu(gaps < self.radius)
   tests:
-  - tests/test_world.py
+  - tests/test_scene.py
   - tests/test_rules.py
 - name: a colliding move is kept
-  path: mrbench/sim/world.py
+  path: mrbench/sim/scene.py
   old: '            final = np.where(undone[:, None], self.poses, proposed)'
   new: '            final = proposed'
   tests:
-  - tests/test_world.py
+  - tests/test_scene.py
 - name: the clockwise restart may keep the heading
-  path: mrbench/sim/world.py
+  path: mrbench/sim/scene.py
   old: '        turns = np.array([k * self.rotate for k in range(1, steps)])'
   new: '        turns = np.array([k * self.rotate for k in range(steps)])'
   tests:
   - tests/test_rules.py
 - name: the clockwise restart ignores what lies ahead of the body
-  path: mrbench/sim/world.py
+  path: mrbench/sim/scene.py
   old: '        score = np.where(blocked, score - 1e12, score)'
   new: '        score = np.where(blocked, score, score)'
   tests:
   - tests/test_rules.py
 - name: the clockwise restart counts a robot ahead as a wall
-  path: mrbench/sim/world.py
+  path: mrbench/sim/scene.py
   old: '        wall = (row != self.road_value) & (row != self.robot_value)  # (T, columns) bool'
   new: '        wall = row != self.road_value  # (T, columns) bool'
   tests:
@@ -264,29 +264,29 @@
   tests:
   - tests/test_rules.py
 - name: the clockwise restart's look ahead is blocked by one pixel
-  path: mrbench/sim/world.py
+  path: mrbench/sim/scene.py
   old: 'AHEAD_BLOCKED: Final[float] = 0.25'
   new: 'AHEAD_BLOCKED: Final[float] = 0.0'
   tests:
   - tests/test_rules.py
 - name: the restart backs up forwards
-  path: mrbench/sim/world.py
+  path: mrbench/sim/scene.py
   old: '        xy = np.stack([x - distances * math.cos(yaw), y - distances * math.sin(yaw)], axis=1)'
   new: '        xy = np.stack([x + distances * math.cos(yaw), y + distances * math.sin(yaw)], axis=1)'
   tests:
-  - tests/test_world.py
+  - tests/test_scene.py
 - name: the restart backs up through a wall
-  path: mrbench/sim/world.py
+  path: mrbench/sim/scene.py
   old: '        last = blocked[0] - 1 if len(blocked) else len(distances) - 1'
   new: '        last = len(distances) - 1'
   tests:
-  - tests/test_world.py
+  - tests/test_scene.py
 - name: distance sensors read from the robot's centre
-  path: mrbench/sim/world.py
+  path: mrbench/sim/scene.py
   old: '        start = centre[:, None] + unit * (self.radius + RAY_EPS)'
   new: '        start = centre[:, None] + unit * RAY_EPS'
   tests:
-  - tests/test_world.py
+  - tests/test_scene.py
   - tests/test_env.py
 - name: far when any sensor is far
   path: mrbench/env/reward.py
@@ -428,7 +428,7 @@
   - tests/test_rules.py
   - tests/test_trial.py
 - name: the maker rule skips the move-alone test
-  path: mrbench/sim/world.py
+  path: mrbench/sim/scene.py
   old: |2-
             if alone:
                 return alone
@@ -438,7 +438,7 @@
   tests:
   - tests/test_rules.py
 - name: the clockwise restart ignores the road ahead
-  path: mrbench/sim/world.py
+  path: mrbench/sim/scene.py
   old: '        score = np.where((left == 0) & (right > 0), road, -1e9 + right - left)'
   new: '        score = np.where((left == 0) & (right > 0), 0, -1e9 + right - left)'
   tests:

@@ -21,12 +21,12 @@ import torch
 from mrbench.env.multi_robot import MultiRobotEnv
 from mrbench.learn.dqn import DQNAgent
 from mrbench.retest import retest_config
-from mrbench.sim import world as sim
+from mrbench.sim import scene as sim
 
-CURRENT = sim.World._clockwise_turn
+CURRENT = sim.Scene._clockwise_turn
 
 
-def turn_at_db650e5(self: sim.World, i: int) -> float:
+def turn_at_db650e5(self: sim.Scene, i: int) -> float:
     """The clockwise restart's turn as it was at db650e5, for comparison."""
     steps = max(1, round(2 * math.pi / self.rotate))
     turns = np.array([k * self.rotate for k in range(steps)])
@@ -48,7 +48,7 @@ def main() -> None:
     archive = Path(sys.argv[5] if len(sys.argv) > 5 else "results/paper_world")
     log: list[tuple[float, float, float, float]] = []  # turns, and each heading's way round
 
-    def both(self: sim.World, i: int) -> float:
+    def both(self: sim.Scene, i: int) -> float:
         old, new = turn_at_db650e5(self, i), CURRENT(self, i)
         x, y, yaw = self.poses[i]
         ahead = np.array(
@@ -59,7 +59,7 @@ def main() -> None:
         log.append((old, new, *ways))
         return old if rule == "old" else new
 
-    sim.World._clockwise_turn = both  # type: ignore[method-assign]
+    sim.Scene._clockwise_turn = both  # type: ignore[method-assign]
     torch.set_num_threads(1)
     for seed in (int(s) for s in seeds.split(",")):
         folder = archive / f"curriculum={condition}" / f"seed={seed}"

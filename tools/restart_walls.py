@@ -23,7 +23,7 @@ from restart_choices import CURRENT, turn_at_db650e5
 
 from mrbench.env.multi_robot import make_env
 from mrbench.learn.dqn import DQNAgent
-from mrbench.sim import world as sim
+from mrbench.sim import scene as sim
 
 REPEAT = 5  # steps after a restart within which a wall collision counts as a repeat
 RULES = {"old": "db650e5", "new": "fixed", "road": "first world's"}
@@ -32,7 +32,7 @@ RULES = {"old": "db650e5", "new": "fixed", "road": "first world's"}
 def drive(rule: str, policy: str, steps: int, seed: int) -> tuple[float, float]:
     """Wall collisions per window, and the share of them within REPEAT steps of the same
     robot's previous restart."""
-    sim.World._clockwise_turn = turn_at_db650e5 if rule == "old" else CURRENT  # type: ignore[method-assign]
+    sim.Scene._clockwise_turn = turn_at_db650e5 if rule == "old" else CURRENT  # type: ignore[method-assign]
     road = ["robots.restart.turn=road"] if rule == "road" else []
     env = make_env(["+experiment=paper_world", *road], mode="train")
     rng = np.random.default_rng(seed)

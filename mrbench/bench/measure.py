@@ -30,7 +30,7 @@ from mrbench.learn.group import LearnerGroup, update_all
 from mrbench.learn.heap import keep_freed_memory
 from mrbench.machine import choose_precision, cpu_info
 from mrbench.machine.peak import PeakProbe, flop, operands, peak_dtypes, sync_of
-from mrbench.sim.world import images_of
+from mrbench.sim.scene import images_of
 from mrbench.trial.evaluate import Evaluator
 from mrbench.trial.loop import together
 
@@ -442,16 +442,16 @@ def _camera(cfg: Any) -> dict[str, float]:
     envs = [MultiRobotEnv(cfg, mode="train") for _ in range(int(cfg.train.eval_runs))]
     for j, env in enumerate(envs):
         env.reset(seed=j)
-    worlds = [env.world for env in envs]
-    per_world = _time(worlds[0].images, 100)
-    per_all = _time(lambda: images_of(worlds), 50)
+    scenes = [env.scene for env in envs]
+    per_world = _time(scenes[0].images, 100)
+    per_all = _time(lambda: images_of(scenes), 50)
     rng, n_actions = np.random.default_rng(0), len(cfg.robots.actions)
     step = _time(lambda: envs[0].step({a: int(rng.integers(n_actions)) for a in agents}), 100)
     for env in envs:
         env.close()
     return {
         "images_per_s": len(agents) / per_world,
-        "images_per_s_10_worlds": len(agents) * len(worlds) / per_all,
+        "images_per_s_10_worlds": len(agents) * len(scenes) / per_all,
         "ms_per_env_step": 1e3 * step,
     }
 

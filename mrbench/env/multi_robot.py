@@ -19,7 +19,7 @@ from mrbench.config import ConfigError, compose
 from mrbench.env.reward import Rewards, is_far, reward
 from mrbench.env.spaces import action_space_of, observation_space_of
 from mrbench.sim.arena import HEADINGS, Arena
-from mrbench.sim.world import World, images_of
+from mrbench.sim.scene import Scene, images_of
 
 MODES: Final = ("train", "test")
 
@@ -49,7 +49,7 @@ class MultiRobotEnv(ParallelEnv):
         self.possible_agents: list[str] = names
         self.agents: list[str] = []
         self.arena = Arena.from_config(cfg.arena)
-        self.world = World(self.arena, cfg.robots, cfg.camera, names)
+        self.scene = Scene(self.arena, cfg.robots, cfg.camera, names)
         self._obs_space = observation_space_of(cfg)  # (FRAMES, H, W) uint8
         self._act_space = action_space_of(cfg)
         self.rng = rng if rng is not None else np.random.default_rng()  # reset(seed) replaces it
@@ -66,7 +66,7 @@ class MultiRobotEnv(ParallelEnv):
         return self._act_space
 
     def close(self) -> None:
-        self.world.close()
+        self.scene.close()
 
     # --- episode -------------------------------------------------------------------------
 
@@ -88,18 +88,18 @@ class MultiRobotEnv(ParallelEnv):
             self.rng = np.random.default_rng(seed)
         self.agents = list(self.possible_agents)
         self.t = 0
-        self.world.place(self.start_poses())
-        self._images = self.world.images()
-        self._arc = self.arena.arc_length(self.world.poses[:, :2])
+        self.scene.place(self.start_poses())
+        self._images = self.scene.images()
+        self._arc = self.arena.arc_length(self.scene.poses[:, :2])
         self._travelled = np.zeros(len(self.agents))
         obs = {a: np.stack([img, img]) for a, img in zip(self.agents, self._images, strict=True)}
         collisions: list[str | None] = [None] * len(self.agents)
-        self.world.contacts = []
-        return obs, self._infos(collisions, self.world.sensors())
+        self.scene.contacts = []
+        return obs, self._infos(collisions, self.scene.sensors())
 
     def step(self, actions: dict[str, int]) -> tuple[dict, dict, dict, dict, dict]:
         acts, collisions = self._move(actions)
-        return self._observe(acts, collisions, self.world.images())
+        return self._observe(acts, collisions, self.scene.images())
 
     def _actions(self, actions: dict[str, Any]) -> np.ndarray:
         """The live agents' actions as (N,) int64; a clear error for anything else: a step
@@ -132,11 +132,11 @@ class MultiRobotEnv(ParallelEnv):
     def _move(self, actions: dict[str, int]) -> tuple[np.ndarray, list[str | None]]:
         """A step's first half: move, collide, restart (train); no images yet."""
         acts = self._actions(actions)  # (N,) int64
-        collisions = self.world.step(acts, self.rng)
+        collisions = self.scene.step(acts, self.rng)
         if self.mode == "train":
             for i, c in enumerate(collisions):
                 if c is not None:
-                    self.world.restart(i)
+                    self.scene.restart(i)
         self.t += 1
         return acts, collisions
 
@@ -147,7 +147,7 @@ class MultiRobotEnv(ParallelEnv):
         restarted = self.mode == "train" and any(c is not None for c in collisions)
         previous, self._images = self._images, images
         self._track_progress()
-        sensors = self.world.sensors()  # (N, 8) m
+        sensors = self.scene.sensors()  # (N, 8) m
         infos = self._infos(collisions, sensors)
         obs, rewards = {}, {}
         for i, agent in enumerate(self.agents):
@@ -170,7 +170,7 @@ class MultiRobotEnv(ParallelEnv):
         return {
             "agents": list(self.agents),
             "t": self.t,
-            "poses": self.world.poses.copy(),
+            "poses": self.scene.poses.copy(),
             "images": self._images.copy(),
             "arc": self._arc.copy(),
             "travelled": self._travelled.copy(),
@@ -179,7 +179,7 @@ class MultiRobotEnv(ParallelEnv):
     def load_state_dict(self, state: dict[str, Any]) -> None:
         self.agents = list(state["agents"])
         self.t = int(state["t"])
-        self.world.place(np.asarray(state["poses"]))
+        self.scene.place(np.asarray(state["poses"]))
         self._images = np.asarray(state["images"]).copy()
         self._arc = np.asarray(state["arc"]).copy()
         self._travelled = np.asarray(state["travelled"]).copy()
@@ -188,7 +188,7 @@ class MultiRobotEnv(ParallelEnv):
 
     def _track_progress(self) -> None:
         """Unwrap s(x, y): a step moves far less than half a lap."""
-        arc = self.arena.arc_length(self.world.poses[:, :2])
+        arc = self.arena.arc_length(self.scene.poses[:, :2])
         self._travelled += self.arena.arc_step(self._arc, arc)
         self._arc = arc
 
@@ -199,14 +199,14 @@ class MultiRobotEnv(ParallelEnv):
         names = self.agents
         touched: list[list[str]] = [[] for _ in names]
         made: list[list[str]] = [[] for _ in names]
-        for i, j, makers in self.world.contacts:
+        for i, j, makers in self.scene.contacts:
             touched[i].append(names[j])
             touched[j].append(names[i])
             for k in makers:
                 made[k].append(names[j if k == i else i])
         return {
             agent: {
-                "pose": tuple(float(v) for v in self.world.poses[i]),
+                "pose": tuple(float(v) for v in self.scene.poses[i]),
                 "collision": collisions[i],
                 "sensors": tuple(float(v) for v in sensors[i]),
                 "far": is_far(sensors[i], far_distance),
@@ -222,9 +222,9 @@ class MultiRobotEnv(ParallelEnv):
 def step_all(
     envs: list[MultiRobotEnv], actions: list[dict[str, int]]
 ) -> list[tuple[dict, dict, dict, dict, dict]]:
-    """`env.step` for worlds in lockstep; the ray-cast camera renders them in one call."""
+    """`env.step` for scenes in lockstep; the ray-cast camera renders them in one call."""
     moved = [env._move(a) for env, a in zip(envs, actions, strict=True)]
-    images = images_of([env.world for env in envs])
+    images = images_of([env.scene for env in envs])
     return [
         env._observe(acts, collisions, img)
         for env, (acts, collisions), img in zip(envs, moved, images, strict=True)

@@ -96,7 +96,7 @@ class Evaluator:
         env0, traced = self.envs[0], None
         if trace:
             frame = env0.observation_space(self.present[0]).shape[1:]  # (H, W)
-            sensors = len(env0.world.sensor_angles)
+            sensors = len(env0.scene.sensor_angles)
             traced = Trace.empty(self.present, len(self.envs), env0.max_steps, sensors, frame)
         for j, env in enumerate(self.envs):
             o, infos = env.reset(seed=eval_seed(k, j))

@@ -1,4 +1,4 @@
-"""`mrbench arena`: a top-down picture of the world beside each robot's camera image.
+"""`mrbench arena`: a top-down picture of the scene beside each robot's camera image.
 
 Drawn from the same objects the simulator uses (the arena's wall shapes, the world's
 poses, sensors and images), so what the picture shows is what the robots live in.
@@ -21,13 +21,13 @@ from mrbench.view.picture import draw_corridor
 
 
 def _draw_robots(ax: plt.Axes, env: MultiRobotEnv, infos: dict[str, dict]) -> None:
-    world = env.world
+    scene = env.scene
     for i, agent in enumerate(env.possible_agents):
-        x, y, yaw = world.poses[i]
+        x, y, yaw = scene.poses[i]
         colour = ROBOT_COLOURS[i % len(ROBOT_COLOURS)]
-        for angle, reading in zip(world.sensor_angles, infos[agent]["sensors"], strict=True):
+        for angle, reading in zip(scene.sensor_angles, infos[agent]["sensors"], strict=True):
             a = yaw + angle
-            r0, r1 = world.radius, world.radius + reading
+            r0, r1 = scene.radius, scene.radius + reading
             ax.plot(
                 [x + r0 * math.cos(a), x + r1 * math.cos(a)],
                 [y + r0 * math.sin(a), y + r1 * math.sin(a)],
@@ -35,15 +35,15 @@ def _draw_robots(ax: plt.Axes, env: MultiRobotEnv, infos: dict[str, dict]) -> No
                 lw=0.6,
                 alpha=0.7,
             )
-        ax.add_patch(Circle((x, y), world.radius, color=colour, alpha=0.9, lw=0))
+        ax.add_patch(Circle((x, y), scene.radius, color=colour, alpha=0.9, lw=0))
         ax.plot(
-            [x, x + world.radius * math.cos(yaw)],
-            [y, y + world.radius * math.sin(yaw)],
+            [x, x + scene.radius * math.cos(yaw)],
+            [y, y + scene.radius * math.sin(yaw)],
             color="black",
             lw=1.5,
         )
         speed = env.cfg.robots.agents[agent]
-        ax.text(x, y - world.radius - 0.08, f"{agent} (×{speed:g})", ha="center", fontsize=8)
+        ax.text(x, y - scene.radius - 0.08, f"{agent} (×{speed:g})", ha="center", fontsize=8)
 
 
 def draw_arena(env: MultiRobotEnv, seed: int, out: Path) -> Path:

@@ -1,9 +1,9 @@
-"""One pybullet world: walls, road, robots; synchronous moves, collisions, sensors, restart.
+"""One pybullet scene: walls, road, robots; synchronous moves, collisions, sensors, restart.
 
-Each world owns its own DIRECT client, so many worlds run side by side in one process
+Each scene owns its own DIRECT client, so many scenes run side by side in one process
 with no shared pybullet state. Poses are planar (x, y, yaw); pybullet is used for what it
 is good at here: ray tests (distance sensors) and the reference camera (`camera=pybullet`;
-the default `camera=raycast` renders the same images without it, many worlds at once).
+the default `camera=raycast` renders the same images without it, many scenes at once).
 Collisions are exact disc-versus-geometry tests on the arena (SPEC §2), independent of the
 renderer.
 """
@@ -34,7 +34,7 @@ BACKUP_STEP: Final[float] = 1e-3  # m: resolution of the restart's backing up
 AHEAD_BLOCKED: Final[float] = 0.25
 
 
-class World:
+class Scene:
     """Robots named `agents` in one arena. Moves take actions; randomness comes from outside."""
 
     def __init__(
@@ -285,15 +285,15 @@ class World:
         return self.camera.images(self.poses)
 
 
-def images_of(worlds: list[World]) -> list[np.ndarray]:
-    """Every robot's image in each world, (N, H, W) uint8 each: the ray-cast camera renders
-    all worlds in one call (an evaluation's train.eval_runs worlds step in lockstep)."""
-    camera = worlds[0].camera if worlds else None
-    same_size = len({len(w.agents) for w in worlds}) == 1
-    if not (isinstance(camera, RaycastCamera) and same_size):  # worlds share one config
-        return [w.images() for w in worlds]
-    poses = np.stack([w.poses for w in worlds])  # (W, N, 3)
+def images_of(scenes: list[Scene]) -> list[np.ndarray]:
+    """Every robot's image in each scene, (N, H, W) uint8 each: the ray-cast camera renders
+    all scenes in one call (an evaluation's train.eval_runs scenes step in lockstep)."""
+    camera = scenes[0].camera if scenes else None
+    same_size = len({len(w.agents) for w in scenes}) == 1
+    if not (isinstance(camera, RaycastCamera) and same_size):  # scenes share one config
+        return [w.images() for w in scenes]
+    poses = np.stack([w.poses for w in scenes])  # (W, N, 3)
     others = others_of(poses)  # (W, N, N − 1, 2)
     n = poses.shape[1]
-    images = camera.render(poses.reshape(-1, 3), others.reshape(len(worlds) * n, n - 1, 2))
-    return list(images.reshape(len(worlds), n, *images.shape[1:]))  # W × (N, H, W) uint8
+    images = camera.render(poses.reshape(-1, 3), others.reshape(len(scenes) * n, n - 1, 2))
+    return list(images.reshape(len(scenes), n, *images.shape[1:]))  # W × (N, H, W) uint8
