@@ -48,6 +48,9 @@ def test_the_confirmatory_report_compares_its_seeds_with_its_worlds_exploratory_
     assert "| curriculum=slow_first |" in text
     assert "| **differs** |" not in text  # the same tables on both sides
     assert (tmp_path / "out" / "confirm" / "fig9_compare.png").stat().st_size > 0
+    # pooled: 3 + 3 trials per condition, the plan's no-curriculum ones cut to 30,000 steps
+    assert "(n = none 6, slow_first 6)" in text
+    assert "P(curriculum learns faster) = " in text and "n = 6 vs 6" in text
     report(found["paper_world"], tmp_path / "out" / "paper_world", others=found)
     assert not (tmp_path / "out" / "paper_world" / "against_exploratory.md").exists()
     # beside the first world only: nothing to compare with, and it says why

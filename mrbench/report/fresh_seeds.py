@@ -8,8 +8,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Final
 
-from mrbench.report import compare
-from mrbench.report.aggregate import Experiment
+from mrbench.report import compare, verdicts
+from mrbench.report.aggregate import Condition, Experiment
 from mrbench.report.settings import settings
 
 NAME: Final = "against_exploratory"
@@ -50,8 +50,29 @@ def write(exp: Experiment, others: dict[str, Experiment], out: Path) -> list[Pat
         return [path]
     lines = compare.markdown(result, exp.name, name)
     sides = f"MINE: `{exp.name}`, seeds {_seeds(exp)}; REF: `{name}`, seeds {_seeds(others[name])}."
-    path.write_text("\n".join([title, "", lead, sides, "", *lines[2:]]))
+    path.write_text("\n".join([title, "", lead, sides, "", *lines[2:], *pooled(result)]))
     return [path, *compare.overlays(result, out)]
+
+
+def pooled(result: compare.Comparison) -> list[str]:
+    """Verdicts (a) and (c) by the report's criteria on both sides' seeds together, each
+    condition as compare cut it (the plan's no-curriculum trials to their paper prefix)."""
+    conditions = {
+        pair.ref.curriculum: Condition(pair.name, [*pair.ref.trials, *pair.mine.trials])
+        for pair in result.pairs
+    }
+    none, curriculum = (conditions.get(c) for c in settings().paper_conditions)
+    found = [verdicts.walls_then_robots(none), verdicts.curriculum(curriculum, none)]
+    n = {k: len(conditions[k].trials) for k in settings().paper_conditions if k in conditions}
+    lines = ["", "## Both sets of seeds pooled", ""]
+    lines += [
+        "Exploratory, as above: the report's verdicts (a) and (c) on the seeds of both "
+        f"together (n = {', '.join(f'{k} {v}' for k, v in n.items())}).",
+        "",
+    ]
+    for v in found:
+        lines += [f"- {v.claim}: **{v.word}**: {v.numbers}", f"  - criterion: {v.criterion}"]
+    return [*lines, ""]
 
 
 def _seeds(exp: Experiment) -> str:
