@@ -475,6 +475,10 @@ def test_verdict_a_needs_both_halves_per_seed_and_counts_contacts_once(tmp_path:
         "not reproduced (walls and robots do not fall)"
     )
     assert verdict([falls], [[8, 8, 2]], "one") == "inconclusive"
+    # the numbers the word read: walls 9 − 3 on both seeds; contacts (robot / 2) 4 − 1, 3 − 0
+    both = walls_then_robots(load([tmp_path / "both"])["exp"].conditions["curriculum=none"])
+    assert (both.values["walls_fall"], both.values["robots_fall"]) == (6.0, 3.0)
+    assert both.values["n"] == 2 and both.claim.startswith("(a) ")
 
 
 def test_a_trial_that_counted_its_contacts_is_read_as_counted(tmp_path: Path) -> None:

@@ -16,8 +16,6 @@ from mrbench.report.collisions import phase_test
 from mrbench.report.settings import settings
 from mrbench.report.stats import Paired, prob_improvement
 
-INCONCLUSIVE: Final = "inconclusive"
-
 
 @dataclass(frozen=True)
 class Verdict:
