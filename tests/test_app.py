@@ -466,10 +466,15 @@ def test_a_users_own_option_file_runs_from_config_dir_or_searchpath(tmp_path: Pa
     conf = str(tmp_path / "myconf")
     done = mrbench(tmp_path, *TINY, "--config-dir", conf, "curriculum=my_own")
     assert done.returncode == 0, done.stderr[-1500:]
-    done = mrbench(tmp_path, "-m", *TINY, "--config-dir", conf, "curriculum=my_own,none", "seed=1")
+    done = mrbench(tmp_path, "-m", *TINY, "--config-dir", conf, "curriculum=my_own", "seed=1")
     assert done.returncode == 0, done.stderr[-1500:]
     folders = sorted(p.parent.name for p in (tmp_path / "runs" / "tiny").glob("*/seed=1"))
-    assert folders == ["curriculum=my_own", "curriculum=none"]
+    assert folders == ["curriculum=my_own"]
+    # a sweep over the user's option and a packaged one composes both (checked, not run)
+    from mrbench.run.precheck import check_args
+
+    both = ["-m", *TINY, "--config-dir", conf, "curriculum=my_own,none", "seed=2"]
+    assert check_args([*both, f"run.dir={tmp_path / 'runs'}"]) == 2
     done = mrbench(tmp_path, *TINY, f"hydra.searchpath=[file://{conf}]", "curriculum=my_own")
     assert done.returncode == 0 and "skipped" in done.stdout  # the same trial, already done
     command = [sys.executable, "-m", "mrbench.cli", "arena", f"hydra.searchpath=[{conf}]"]

@@ -9,6 +9,9 @@ import subprocess
 import sys
 from pathlib import Path
 
+from typer.testing import CliRunner
+
+from mrbench.cli import app
 from mrbench.store.runs import TrialFolder
 
 
@@ -50,9 +53,11 @@ def test_the_archive_holds_the_small_files_and_reports_byte_identically(
         }
         assert list((trial / "trajectories").glob("eval-*.npz"))
         assert [p.name for p in (trial / "checkpoints").iterdir()] == ["final.pt"]
-    # the same report from the archive as from the run store
-    assert cli("report", runs, "--out", tmp_path / "a").returncode == 0
-    assert cli("report", tmp_path / "results", "--out", tmp_path / "b").returncode == 0
+    # the same report from the archive as from the run store (in this process: the
+    # archive's own command is what runs in a process of its own here)
+    for store, out in ((runs, "a"), (tmp_path / "results", "b")):
+        done = CliRunner().invoke(app, ["report", str(store), "--out", str(tmp_path / out)])
+        assert done.exit_code == 0, done.output
     a, b = files(tmp_path / "a"), files(tmp_path / "b")
     assert a.keys() == b.keys() and "tiny/fig9_curriculum.png" in a
     assert a == b

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pytest
 
+from mrbench.report import fresh_seeds
 from mrbench.report.aggregate import load
 from mrbench.report.summary import report
 
@@ -55,6 +56,7 @@ def test_the_confirmatory_report_compares_its_seeds_with_its_worlds_exploratory_
     assert not (tmp_path / "out" / "paper_world" / "against_exploratory.md").exists()
     # beside the first world only: nothing to compare with, and it says why
     alone = {"confirm": found["confirm"], "curriculum": found["curriculum"]}
-    report(found["confirm"], tmp_path / "out" / "alone", others=alone)
-    text = (tmp_path / "out" / "alone" / "against_exploratory.md").read_text()
+    (tmp_path / "alone").mkdir()
+    (written,) = fresh_seeds.write(found["confirm"], alone, tmp_path / "alone")
+    text = written.read_text()
     assert "Not compared: curriculum: condition" in text and "another world" in text
