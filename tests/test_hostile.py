@@ -4,6 +4,7 @@ trial marked for what happened to it; never a silent no-op or a silent retrainin
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 import pytest
@@ -190,13 +191,16 @@ def test_view_says_why_a_folder_has_no_recording(tiny_runs: Path, tmp_path: Path
     assert done.returncode == 2 and "--port=99999 is not allowed" in done.stderr
 
 
-def test_a_half_written_checkpoint_is_cleared_on_the_next_run(tmp_path: Path) -> None:
-    assert mrbench(tmp_path, *TINY).returncode == 0
-    (folder,) = (tmp_path / "runs" / "tiny").glob("*/seed=0")
+def test_a_half_written_checkpoint_is_cleared_on_the_next_run(
+    tiny_runs: Path, tmp_path: Path
+) -> None:
+    folder = tmp_path / "runs" / "tiny" / "curriculum=none" / "seed=0"
+    shutil.copytree(tiny_runs / "tiny" / "curriculum=none" / "seed=0", folder)
     left = folder / "checkpoints" / ".ckpt-000100.pt.x1y2.tmp"
     left.write_bytes(b"half a checkpoint")
-    done = mrbench(tmp_path, *TINY)  # complete: skipped, but its leftovers go
-    assert done.returncode == 0 and not left.exists()
+    done = mrbench(tmp_path, *TINY, "curriculum=none")  # complete: skipped, its leftovers go
+    assert done.returncode == 0 and "skipped" in done.stdout, done.stderr[-800:]
+    assert not left.exists()
 
 
 def test_a_trial_in_a_log_file_prints_plain_progress_lines(tmp_path: Path) -> None:
@@ -238,19 +242,31 @@ def test_an_empty_run_dir_is_refused(tmp_path: Path) -> None:
 
 
 def test_report_settings_can_be_set_and_bad_ones_are_refused(
-    tiny_runs: Path, tmp_path: Path
+    tiny_runs: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    done = _cli("report", tiny_runs, "--out", tmp_path / "a", "--set", "alpha=0.2")
-    assert done.returncode == 0, done.stderr[-800:]
+    from typer.testing import CliRunner
+
+    from mrbench.cli import app
+    from mrbench.report import settings
+
+    monkeypatch.setattr(settings, "_OVERRIDES", [()])  # this process's settings come back after
+
+    def report(out: Path, item: str):  # in this process; test_cli runs refusals in their own
+        return CliRunner().invoke(app, ["report", str(tiny_runs), "--out", str(out), "--set", item])
+
+    done = report(tmp_path / "a", "alpha=0.2")
+    assert done.exit_code == 0, done.output[-800:]
     assert "- `alpha`: 0.2" in (tmp_path / "a" / "tiny" / "summary.md").read_text()
     for item, named in (
         ("nope=1", "not a report setting"),
         ("alpha=x", "float expected"),
         ("final_evals=0", "final_evals=0 is not allowed"),
     ):
-        done = _cli("report", tiny_runs, "--out", tmp_path / "b", "--set", item)
-        assert done.returncode == 2 and named in done.stderr, (item, done.stderr)
+        done = report(tmp_path / "b", item)
+        assert done.exit_code == 2 and named in done.stderr, (item, done.stderr)
+        assert len(done.stderr.strip().splitlines()) == 1
         assert not (tmp_path / "b").exists()
+        assert settings.settings().alpha == 0.2  # a refused --set leaves the last settings
 
 
 @pytest.mark.parametrize(

@@ -46,8 +46,9 @@ def configure(overrides: list[str] | tuple[str, ...] = ()) -> ReportSettings:
             raise ConfigError(
                 f"--set {item}: not a report setting; KEY=VALUE with KEY one of {sorted(keys)}"
             )
+    chosen = _settings(tuple(overrides))  # refused here leaves the settings as they were
     _OVERRIDES[0] = tuple(overrides)
-    return settings()
+    return chosen
 
 
 def settings() -> ReportSettings:
