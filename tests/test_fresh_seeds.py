@@ -30,16 +30,25 @@ def _copy(world: str, to: Path, seeds: range, rename: dict[str, str] | None = No
 
 
 def test_the_confirmatory_report_compares_its_seeds_with_its_worlds_exploratory_ones(
-    tmp_path: Path,
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    # must catch: the comparison left out of the confirmatory report, written into every
-    # report, or made against the first world's experiment (another world: refused)
+    # must catch: the comparison read before all of the plan's trials are in, left out of
+    # the confirmatory report, written into every report, or made against the first
+    # world's experiment (another world: refused)
+    from mrbench.report import confirm
+
     results = tmp_path / "results"
     plan_none = {"curriculum=none": "curriculum=none,train.steps=40000"}
     _copy("paper_world", results / "confirm", range(3), plan_none)
     _copy("paper_world", results / "paper_world", range(3))
     _copy("curriculum", results / "curriculum", range(3))
     found = load([results])
+    # seeds 0-2, none of the plan's 10-19: nothing is compared
+    (tmp_path / "early").mkdir()
+    (early,) = fresh_seeds.write(found["confirm"], found, tmp_path / "early")
+    assert "Not compared yet: 0 of the plan's 20 trials are complete." in early.read_text()
+    assert "| curriculum=slow_first |" not in early.read_text()
+    monkeypatch.setattr(confirm, "complete", lambda exp: (20, 20))  # as if all were in
     report(found["confirm"], tmp_path / "out" / "confirm", others=found)
     text = (tmp_path / "out" / "confirm" / "against_exploratory.md").read_text()
     assert "# `confirm`, the confirmatory seeds, against the exploratory seeds" in text

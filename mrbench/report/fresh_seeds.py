@@ -8,7 +8,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Final
 
-from mrbench.report import compare, verdicts
+from mrbench.report import compare, confirm, verdicts
 from mrbench.report.aggregate import Condition, Experiment
 from mrbench.report.settings import settings
 
@@ -43,6 +43,11 @@ def write(exp: Experiment, others: dict[str, Experiment], out: Path) -> list[Pat
         "reads this file."
     )
     path = out / f"{NAME}.md"
+    done, total = confirm.complete(exp)
+    if done < total:  # the plan's stopping rule holds for its seeds' exploratory reading too
+        wait = f"Not compared yet: {done} of the plan's {total} trials are complete."
+        path.write_text("\n".join([title, "", lead, "", wait, ""]))
+        return [path]
     try:
         name, result = reference(exp, others)
     except compare.CompareError as err:
