@@ -48,6 +48,13 @@ def test_the_confirmatory_report_compares_its_seeds_with_its_worlds_exploratory_
     (early,) = fresh_seeds.write(found["confirm"], found, tmp_path / "early")
     assert "Not compared yet: 0 of the plan's 20 trials are complete." in early.read_text()
     assert "| curriculum=slow_first |" not in early.read_text()
+    report(found["confirm"], tmp_path / "early_report", others=found)
+    made = {p.name for p in (tmp_path / "early_report").iterdir()}
+    assert made == {"summary.md", "plan_tests.md", "against_exploratory.md"}  # no figure
+    assert (
+        "0 of 20 complete. Nothing on them"
+        in (tmp_path / "early_report" / "summary.md").read_text()
+    )
     monkeypatch.setattr(confirm, "complete", lambda exp: (20, 20))  # as if all were in
     report(found["confirm"], tmp_path / "out" / "confirm", others=found)
     text = (tmp_path / "out" / "confirm" / "against_exploratory.md").read_text()

@@ -560,6 +560,22 @@ OWN_STEMS: Final = frozenset(
 )
 
 
+def _draw_and_write(
+    exp: Experiment, tmp: Path, paper: Experiment | None, others: dict[str, Experiment] | None
+) -> None:
+    """The figures and summary.md of one experiment into `tmp`."""
+    without = exp.without_curriculum()
+    if without is not None:
+        figures.fig6(exp, without, tmp)
+    figures.fig9(exp, tmp)
+    over = figures.overtakes(exp, tmp)
+    chosen = figures.trajectories(exp, tmp)
+    chosen |= _video(exp, tmp)
+    if beside := _beside(exp, others or {}):
+        worlds.figure(beside, tmp)
+    write(exp, tmp, over, chosen, paper, others)
+
+
 def report(
     exp: Experiment,
     out: Path,
@@ -576,19 +592,19 @@ def report(
         tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}.{os.getpid()}.", suffix=".tmp")
     )
     try:
-        without = exp.without_curriculum()
-        if without is not None:
-            figures.fig6(exp, without, tmp)
-        figures.fig9(exp, tmp)
-        over = figures.overtakes(exp, tmp)
-        chosen = figures.trajectories(exp, tmp)
-        chosen |= _video(exp, tmp)
-        if beside := _beside(exp, others or {}):
-            worlds.figure(beside, tmp)
-        write(exp, tmp, over, chosen, paper, others)
-        if exp.name == confirm.plan().experiment or exp.name in settings().paper_experiments:
+        planned = exp.name == confirm.plan().experiment
+        done, total = confirm.complete(exp) if planned else (0, 0)
+        if planned and done < total:  # the plan's stopping rule: no look at its seeds before
+            (tmp / "summary.md").write_text(
+                f"# {exp.name}\n\nThe confirmatory plan's trials (docs/preregistration.md): "
+                f"{done} of {total} complete. Nothing on them is computed or drawn until all "
+                "are in.\n"
+            )
+        else:
+            _draw_and_write(exp, tmp, paper, others)
+        if planned or exp.name in settings().paper_experiments:
             confirm.write(exp, tmp)
-        if exp.name == confirm.plan().experiment:
+        if planned:
             fresh_seeds.write(exp, others or {}, tmp)
         out.mkdir(exist_ok=True)
         made = {path.name for path in tmp.iterdir()}
