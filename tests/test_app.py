@@ -432,6 +432,20 @@ def test_a_complete_trial_with_an_unreadable_meta_is_refused_not_retrained(
     assert "unreadable meta.json" in listed.stdout
 
 
+def test_hydras_output_folder_is_named_by_the_commands_process() -> None:
+    # must catch: ${pid:} dropped from hydra.run.dir or hydra.sweep.dir, so two commands
+    # started in the same second share one folder (the two-process case below, slow)
+    import os
+
+    from omegaconf import OmegaConf
+
+    cfg = compose([], hydra=True)
+    for key in ("hydra.run.dir", "hydra.sweep.dir"):
+        folder = OmegaConf.select(cfg, key)
+        assert folder.endswith(f"_{os.getpid()}"), (key, folder)
+
+
+@pytest.mark.slow
 def test_two_commands_never_share_hydras_output_folder(tmp_path: Path) -> None:
     first, second = (
         subprocess.Popen(
@@ -454,6 +468,35 @@ def test_an_unusable_run_dir_is_one_line_and_nothing_is_written(tmp_path: Path) 
     assert not (tmp_path / "outputs").exists()
 
 
+def test_a_users_own_option_file_is_found_in_a_folder_of_their_own(tmp_path: Path) -> None:
+    """`--config-dir` and `hydra.searchpath` as every command composes them, in this process
+    (the whole command, trials and all, is the slow test below). Fails if the user's folder
+    is not searched, a sweep's jobs lose it, or an option outside it is accepted."""
+    from typer.testing import CliRunner
+
+    from mrbench.cli import app
+    from mrbench.config import ConfigError
+    from mrbench.run.precheck import check_args
+
+    mine = tmp_path / "myconf" / "curriculum"
+    mine.mkdir(parents=True)
+    (mine / "my_own.yaml").write_text(
+        "name: my_own\nscale: 1.0\nhand_over: last\n"
+        "stages:\n  - {name: all, steps: null, present: null, learning: null}\n"
+    )
+    conf, runs = str(tmp_path / "myconf"), f"run.dir={tmp_path / 'runs'}"
+    both = ["-m", *TINY, "--config-dir", conf, "curriculum=my_own,none", "seed=2", runs]
+    assert check_args(both) == 2
+    assert check_args([*TINY, f"hydra.searchpath=[file://{conf}]", "curriculum=my_own", runs]) == 1
+    cfg = compose([*TINY, f"hydra.searchpath=[{conf}]", "curriculum=my_own"])
+    assert cfg.curriculum.name == "my_own"
+    arena = [f"hydra.searchpath=[{conf}]", "curriculum=my_own", "--out", str(tmp_path / "a.png")]
+    assert CliRunner().invoke(app, ["arena", *arena]).exit_code == 0
+    with pytest.raises(ConfigError, match="unknown option 'my_own'"):
+        check_args([*TINY, "curriculum=my_own", runs])
+
+
+@pytest.mark.slow
 def test_a_users_own_option_file_runs_from_config_dir_or_searchpath(tmp_path: Path) -> None:
     """A curriculum of the user's own, in a folder of their own: `--config-dir` (run, sweeps
     too) and `hydra.searchpath` (every command that composes)."""
