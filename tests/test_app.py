@@ -468,6 +468,17 @@ def test_an_unusable_run_dir_is_one_line_and_nothing_is_written(tmp_path: Path) 
     assert not (tmp_path / "outputs").exists()
 
 
+def _my_own_curriculum(tmp_path: Path) -> str:
+    """A config folder of the user's own holding one option, `curriculum=my_own`."""
+    mine = tmp_path / "myconf" / "curriculum"
+    mine.mkdir(parents=True)
+    (mine / "my_own.yaml").write_text(
+        "name: my_own\nscale: 1.0\nhand_over: last\n"
+        "stages:\n  - {name: all, steps: null, present: null, learning: null}\n"
+    )
+    return str(tmp_path / "myconf")
+
+
 def test_a_users_own_option_file_is_found_in_a_folder_of_their_own(tmp_path: Path) -> None:
     """`--config-dir` and `hydra.searchpath` as every command composes them, in this process
     (the whole command, trials and all, is the slow test below). Fails if the user's folder
@@ -478,13 +489,7 @@ def test_a_users_own_option_file_is_found_in_a_folder_of_their_own(tmp_path: Pat
     from mrbench.config import ConfigError
     from mrbench.run.precheck import check_args
 
-    mine = tmp_path / "myconf" / "curriculum"
-    mine.mkdir(parents=True)
-    (mine / "my_own.yaml").write_text(
-        "name: my_own\nscale: 1.0\nhand_over: last\n"
-        "stages:\n  - {name: all, steps: null, present: null, learning: null}\n"
-    )
-    conf, runs = str(tmp_path / "myconf"), f"run.dir={tmp_path / 'runs'}"
+    conf, runs = _my_own_curriculum(tmp_path), f"run.dir={tmp_path / 'runs'}"
     both = ["-m", *TINY, "--config-dir", conf, "curriculum=my_own,none", "seed=2", runs]
     assert check_args(both) == 2
     assert check_args([*TINY, f"hydra.searchpath=[file://{conf}]", "curriculum=my_own", runs]) == 1
@@ -500,13 +505,7 @@ def test_a_users_own_option_file_is_found_in_a_folder_of_their_own(tmp_path: Pat
 def test_a_users_own_option_file_runs_from_config_dir_or_searchpath(tmp_path: Path) -> None:
     """A curriculum of the user's own, in a folder of their own: `--config-dir` (run, sweeps
     too) and `hydra.searchpath` (every command that composes)."""
-    mine = tmp_path / "myconf" / "curriculum"
-    mine.mkdir(parents=True)
-    (mine / "my_own.yaml").write_text(
-        "name: my_own\nscale: 1.0\nhand_over: last\n"
-        "stages:\n  - {name: all, steps: null, present: null, learning: null}\n"
-    )
-    conf = str(tmp_path / "myconf")
+    conf = _my_own_curriculum(tmp_path)
     done = mrbench(tmp_path, *TINY, "--config-dir", conf, "curriculum=my_own")
     assert done.returncode == 0, done.stderr[-1500:]
     done = mrbench(tmp_path, "-m", *TINY, "--config-dir", conf, "curriculum=my_own", "seed=1")
