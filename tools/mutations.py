@@ -59,8 +59,14 @@ def stale(m: Mutation) -> str | None:
 
 
 def digest(m: Mutation) -> str:
-    """The target file's content hash: a row of mutations.json holds for this file only."""
-    return hashlib.sha256((ROOT / m.path).read_bytes()).hexdigest()[:16]
+    """The hash of the target file and of the test files that should catch the change: a
+    row of mutations.json holds for these contents only (a test moved behind `slow` or
+    rewritten makes its rows run again)."""
+    files = [m.path, *sorted({t.split("::")[0] for t in m.tests})]
+    h = hashlib.sha256()
+    for name in files:
+        h.update(name.encode() + b"\0" + (ROOT / name).read_bytes())
+    return h.hexdigest()[:16]
 
 
 # The copy itself must pass: the same harness with no change at all, on these tests.
@@ -110,8 +116,8 @@ def run_one(m: Mutation, python: str) -> dict[str, object]:
 
 def main() -> int:
     """`python tools/mutations.py [WORD]`: every mutation, or those whose name has WORD. A
-    partial run keeps the last run's rows of the others only where their target file is
-    unchanged since (its hash), and runs the rest again: no row outlives its code. A
+    partial run keeps the last run's rows of the others only where their target file and
+    tests are unchanged since (`digest`), and runs the rest again: no row outlives its code. A
     mutation whose line is gone fails the run before any is tried."""
     only = sys.argv[1] if len(sys.argv) > 1 else None
     mutations = load()
