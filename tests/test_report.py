@@ -243,16 +243,30 @@ def test_the_report_is_rebuilt_identically(store: Path, tmp_path: Path) -> None:
     assert first == second
 
 
-def test_a_trials_evaluation_means_are_computed_once_and_handed_out_as_copies(
-    store: Path,
+def test_the_table_of_measures_holds_each_trials_numbers_and_is_computed_once(
+    tmp_path: Path,
 ) -> None:
-    from mrbench.report.figures import eval_means
+    # must catch: a curriculum's first-stage evaluation mixed into the three-robot curve or
+    # the learning area, a final score over other evaluations than the last final_evals,
+    # contacts of an old trial not halved, a table computed again per question
+    from mrbench.report import measures
 
-    trial = load([store])["exp"].trials[0]
-    first = eval_means(trial)
-    assert first["steps"].tolist() == trial.evals.groupby("eval")["steps"].mean().tolist()
-    first["steps"] = -1.0  # a caller's change reaches no later caller
-    assert (eval_means(trial)["steps"] >= 0).all() and trial.means is not None
+    folder = make_trial(tmp_path, "curriculum=none", 0, [4, 2], [6, 2], [50, 100, 150, 200, 250])
+    evals = pd.read_csv(folder / "eval.csv")
+    evals.loc[evals["eval"] == 0, "present"] = AGENTS.split(",")[0]  # one robot alone
+    evals.to_csv(folder / "eval.csv", index=False)
+    cond = load([tmp_path])["exp"].conditions["curriculum=none"]
+    trial = cond.trials[0]
+    table = measures.of(cond)
+    assert measures.of(cond) is table and tuple(table.columns) == measures.COLUMNS
+    curve = measures.curve(cond, trial, measures.TEST_STEPS)
+    assert curve.index.tolist() == [1, 2, 3, 4] and curve["value"].tolist() == [100, 150, 200, 250]
+    assert curve["env_step"].tolist() == [1000, 1500, 2000, 2500]
+    assert measures.curve(cond, trial, measures.ALONE_STEPS)["value"].tolist() == [50]
+    assert measures.own(cond, trial, measures.FINAL) == 200  # the last 3 evaluations
+    assert measures.own(cond, trial, measures.AREA) == 175  # the four with all robots
+    assert measures.windows(cond, trial, measures.CONTACTS).tolist() == [3, 1]  # robot / 2
+    assert measures.windows(cond, trial, measures.WALL).index.tolist() == [500, 1000]
 
 
 def test_the_stage_tables_pool_each_seeds_stage_mean(store: Path) -> None:
@@ -574,14 +588,14 @@ def test_conditions_are_labelled_and_coloured_by_what_differs(store: Path, tmp_p
 def test_a_short_window_counts_at_its_rate_per_whole_window(tmp_path: Path) -> None:
     # must catch: a stage's short last window (its length not a multiple of train.window)
     # averaged as if whole, so it reads as fewer collisions (verdict (a), Fig. 6)
-    from mrbench.report import collisions, figures
+    from mrbench.report import figures, measures
 
     folder = make_trial(tmp_path, "curriculum=none", 0, [10, 4, 2, 1], [2, 0, 0, 1], [50] * 4)
     train = pd.read_csv(folder / "train.csv")
     train["steps"] = [500, 500, 500, 100]  # train.window=500: the last is a fifth of one
     train.to_csv(folder / "train.csv", index=False)
     cond = load([tmp_path])["exp"].conditions["curriculum=none"]
-    assert collisions.by_third(cond.trials[0], "wall").tolist() == [7.0, 2.0, 5.0]
+    assert measures.by_third(cond, cond.trials[0], measures.WALL).tolist() == [7.0, 2.0, 5.0]
     assert figures.fig6_table(cond)["wall_mean"].tolist() == [10.0, 4.0, 2.0, 5.0]
     assert figures.fig6_table(cond)["robot_mean"].tolist() == [1.0, 0.0, 0.0, 2.5]  # robot / 2
 

@@ -322,13 +322,13 @@
   - tests/test_rules.py
   - tests/test_trial.py
 - name: verdict (a) tests walls from the middle third to the last
-  path: mrbench/report/collisions.py
+  path: mrbench/report/measures.py
   old: '        paired(walls[:, 0], walls[:, 1]),'
   new: '        paired(walls[:, 1], walls[:, 2]),'
   tests:
   - tests/test_report.py
 - name: verdict (a) tests robots from the first third to the middle
-  path: mrbench/report/collisions.py
+  path: mrbench/report/measures.py
   old: '        paired(robots[:, 1], robots[:, 2]),'
   new: '        paired(robots[:, 0], robots[:, 1]),'
   tests:
@@ -494,8 +494,8 @@
   - tests/test_report.py::test_the_reasons_for_c_are_set_side_by_side_paired_by_seed
 - name: '(c) at equal environment steps: the window taken from every evaluation, solo ones too'
   path: mrbench/report/reasons.py
-  old: figures.eval_means(t).query("~solo")["env_step"] for t in without.trials + cond.trials
-  new: figures.eval_means(t)["env_step"] for t in without.trials + cond.trials
+  old: '        measures.curve(c, t, measures.TEST_STEPS)["env_step"]'
+  new: '        measures.of(c).query("seed == @t.seed and axis == ''env_step''")["step"]'
   tests:
   - tests/test_report.py::test_c_at_equal_environment_steps_leaves_the_curriculums_solo_stage_out
 - name: 'the paper''s no-curriculum condition: the first with that curriculum, a variant too'

@@ -35,7 +35,6 @@ class TrialData:
     train: pd.DataFrame
     evals: pd.DataFrame
     retests: dict[str, pd.DataFrame] = field(default_factory=dict)  # retest/<name>.csv
-    means: pd.DataFrame | None = field(default=None, repr=False, compare=False)  # eval_means
     # recount.last_traced: traced evaluation → confirmed passes per test run (None: solo)
     passes: dict[int, list[int] | None] = field(default_factory=dict, repr=False, compare=False)
 
@@ -50,6 +49,8 @@ class Condition:
 
     name: str
     trials: list[TrialData]
+    # its rows of the report's table of measures (measures.of), computed once
+    measures: pd.DataFrame | None = field(default=None, repr=False, compare=False)
 
     @property
     def curriculum(self) -> str:

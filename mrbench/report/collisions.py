@@ -1,6 +1,6 @@
 """Collisions as events: a wall collision is one robot's, a robot–robot contact is one
-event however many robots it was charged to; by third of three-robot training, as verdict
-(a) reads them.
+event however many robots it was charged to; per three-robot training window, as the
+table of measures (measures.py) takes them for Fig. 6 and verdict (a).
 
 Trials that store `contacts` (each contact once) give it exactly. The first world's
 trials predate it: they store `robot`, each contact once per robot charged, and charged
@@ -16,8 +16,8 @@ from typing import Final
 import numpy as np
 import pandas as pd
 
-from mrbench.report.aggregate import Condition, TrialData
-from mrbench.report.stats import Paired, paired
+from mrbench.report.aggregate import TrialData
+from mrbench.report.stats import Paired
 
 PHASES: Final = ("first", "middle", "last")  # thirds of three-robot training
 JAMMED: Final = 0.9  # a window is jammed for a robot that collided on this share of its steps
@@ -57,13 +57,6 @@ def per_window(trial: TrialData) -> pd.DataFrame:
     return rows
 
 
-def by_third(trial: TrialData, column: str) -> np.ndarray:
-    """The mean per window of `column` in each third of three-robot training (short
-    windows scaled to whole ones, `per_window`). (3,)."""
-    rows = per_window(trial)[column].to_numpy(dtype=np.float64)
-    return np.array([part.mean() for part in np.array_split(rows, len(PHASES))])
-
-
 @dataclass(frozen=True)
 class PhaseTest:
     """One condition's collisions per window by third, and the two paired differences."""
@@ -73,18 +66,6 @@ class PhaseTest:
     walls_fall: Paired  # first − middle
     robots_fall: Paired  # middle − last
     counted: bool  # every trial counted its contacts (else robot / 2)
-
-
-def phase_test(cond: Condition) -> PhaseTest:
-    walls = np.array([by_third(t, "wall") for t in cond.trials])
-    robots = np.array([by_third(t, "contacts") for t in cond.trials])
-    return PhaseTest(
-        walls,
-        robots,
-        paired(walls[:, 0], walls[:, 1]),
-        paired(robots[:, 1], robots[:, 2]),
-        all(contacts(t)[1] for t in cond.trials),
-    )
 
 
 def counterclockwise_share(trial: TrialData) -> float:

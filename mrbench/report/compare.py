@@ -325,7 +325,6 @@ def upto(trial: TrialData, steps: int) -> TrialData:
         trial,
         train=trial.train[trial.train["env_step"] <= steps].reset_index(drop=True),
         evals=evals.reset_index(drop=True),
-        means=None,
     )  # `passes` is shared: a traced evaluation's count does not depend on the cut
     return cut
 

@@ -21,7 +21,7 @@ import pandas as pd
 from matplotlib.patches import Circle
 from omegaconf import OmegaConf
 
-from mrbench.report import collisions
+from mrbench.report import collisions, measures
 from mrbench.report.aggregate import Condition, Experiment, TrialData
 from mrbench.report.settings import settings
 from mrbench.report.stats import mean_band
@@ -85,12 +85,6 @@ def save(fig: plt.Figure, out: Path, stem: str, svg: bool = True) -> list[Path]:
     return paths
 
 
-def _full(present: pd.Series, trial: TrialData) -> pd.Series:
-    """Whether each row's `present` robots are all the robots of the trial."""
-    everyone = set(trial.config["robots"]["agents"])
-    return present.map(lambda p: set(str(p).split(",")) == everyone)
-
-
 def _band_frame(wide: pd.DataFrame, prefix: str) -> pd.DataFrame:
     mean, low, high = mean_band(wide.to_numpy().T)
     return pd.DataFrame(
@@ -101,10 +95,16 @@ def _band_frame(wide: pd.DataFrame, prefix: str) -> pd.DataFrame:
 def fig6_table(cond: Condition) -> pd.DataFrame:
     """Fig. 6's numbers: wall collisions and robot–robot contacts per three-robot training
     window, mean over seeds with 95 % bands, indexed by training step."""
-    rows = {t.seed: collisions.per_window(t).groupby("multi_step") for t in cond.trials}
-    wall = pd.concat([g["wall"].mean().rename(s) for s, g in rows.items()], axis=1, join="inner")
-    robot = pd.concat(
-        [g["contacts"].mean().rename(s) for s, g in rows.items()], axis=1, join="inner"
+    wall, robot = (
+        pd.concat(
+            [
+                measures.windows(cond, t, measure).groupby(level=0).mean().rename(t.seed)
+                for t in cond.trials
+            ],
+            axis=1,
+            join="inner",
+        )
+        for measure in (measures.WALL, measures.CONTACTS)
     )
     table = pd.concat([_band_frame(wall, "wall"), _band_frame(robot, "robot")], axis=1)
     table.index.name = "training_step"
@@ -141,39 +141,21 @@ def fig6(exp: Experiment, cond: Condition, out: Path) -> pd.DataFrame:
     return table
 
 
-def eval_means(trial: TrialData) -> pd.DataFrame:
-    """Mean test-run steps per evaluation of one trial, with both step axes: computed once
-    per trial (a report asks 17 times for each) and handed out as a copy."""
-    if trial.means is None:
-        trial.means = _eval_means(trial)
-    return trial.means.copy()
-
-
-def area(trial: TrialData) -> float:
-    """Mean test-run steps over every evaluation with all robots: the area under the
-    trial's Fig. 9 curve, which verdict (c) compares (higher = learned faster)."""
-    return float(eval_means(trial).query("~solo")["steps"].mean())
-
-
-def _eval_means(trial: TrialData) -> pd.DataFrame:
-    g = trial.evals.groupby("eval")
-    df = g.agg(
-        env_step=("env_step", "first"),
-        multi_step=("multi_step", "first"),
-        present=("present", "first"),
-        steps=("steps", "mean"),
-        overtakes=("overtakes", "mean"),
-    )
-    df["solo"] = ~_full(df["present"], trial)
-    return df
+BANDS: Final = {  # eval_band's (column, solo) → the table's measure
+    ("steps", False): measures.TEST_STEPS,
+    ("steps", True): measures.ALONE_STEPS,
+    ("overtakes", False): measures.OVERTAKES,
+}
 
 
 def eval_band(cond: Condition, column: str, solo: bool) -> pd.DataFrame:
+    """The mean over seeds of an evaluation curve with its 95 % band, by evaluation, with
+    the first trial's step axes: `column` steps or overtakes, `solo` a curriculum's first
+    stage."""
     frames, axes = [], None
     for t in cond.trials:
-        df = eval_means(t)
-        df = df[df["solo"] == solo]
-        frames.append(df[column].rename(t.seed))
+        df = measures.curve(cond, t, BANDS[column, solo])
+        frames.append(df["value"].rename(t.seed))
         axes = df[["env_step", "multi_step"]] if axes is None else axes
     wide = pd.concat(frames, axis=1, join="inner")
     if wide.empty:

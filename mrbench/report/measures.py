@@ -1,30 +1,154 @@
-"""The per-seed measures every section, figure and verdict reads, computed from a
-trial's evaluations: final score, learning area, steps to the target, and how much of the
-seeds' spread an evaluation's own noise explains."""
+"""The one table of measures a report reads, and the per-seed numbers taken from it.
+
+Each condition's rows are computed once from its trials' tables: condition, seed, measure,
+axis, step, value. Evaluation curves have a row per evaluation on each of the three axes
+(the evaluation's number, its environment step, its three-robot step), training counts a
+row per three-robot window, and a trial's own measures (final score, learning area) a row
+at its last environment step. Every figure, section and verdict of the report reads its
+per-seed numbers here, so each is computed one way, once.
+"""
 
 from __future__ import annotations
+
+from typing import Final
 
 import numpy as np
 import pandas as pd
 
-from mrbench.report import figures
-from mrbench.report.aggregate import Condition, Experiment
+from mrbench.report import collisions
+from mrbench.report.aggregate import Condition, Experiment, TrialData
 from mrbench.report.settings import settings
-from mrbench.report.stats import first_reaching
+from mrbench.report.stats import first_reaching, paired
+
+COLUMNS: Final = ("condition", "seed", "measure", "axis", "step", "value")
+TEST_STEPS: Final = "test-run steps"  # mean over an evaluation's test runs, all robots
+ALONE_STEPS: Final = "test-run steps alone"  # … in a curriculum's first stage
+OVERTAKES: Final = "overtakes"  # of the slow robot, mean per test run, all robots
+WALL: Final = "wall"  # wall collisions per three-robot window (whole windows, per_window)
+CONTACTS: Final = "contacts"  # robot–robot contacts per three-robot window, one per event
+FINAL: Final = "final score"  # mean test-run steps of the last final_evals evaluations
+AREA: Final = "learning area"  # mean test-run steps over every evaluation with all robots
+CURVE_AXES: Final = ("eval", "env_step", "multi_step")
+WINDOW_AXIS: Final = "multi_step"
+
+
+def _full(present: pd.Series, trial: TrialData) -> pd.Series:
+    """Whether each row's `present` robots are all the robots of the trial."""
+    everyone = set(trial.config["robots"]["agents"])
+    return present.map(lambda p: set(str(p).split(",")) == everyone)
+
+
+def _rows(measure: str, axis: str, steps: object, values: object) -> pd.DataFrame:
+    return pd.DataFrame(
+        {
+            "measure": measure,
+            "axis": axis,
+            "step": np.asarray(steps, dtype=np.int64),
+            "value": np.asarray(values, dtype=np.float64),
+        }
+    )
+
+
+def _trial_rows(condition: str, trial: TrialData) -> pd.DataFrame:
+    """One trial's rows of the table."""
+    counted = {"steps": ("steps", "mean")}
+    if "overtakes" in trial.evals:  # a table built by hand may lack it
+        counted["overtakes"] = ("overtakes", "mean")
+    means = trial.evals.groupby("eval").agg(
+        env_step=("env_step", "first"),
+        multi_step=("multi_step", "first"),
+        present=("present", "first"),
+        **counted,
+    )  # (E,) per evaluation
+    alone = ~_full(means["present"], trial)
+    parts = []
+    for measure, column, solo in (
+        (TEST_STEPS, "steps", False),
+        (ALONE_STEPS, "steps", True),
+        (OVERTAKES, "overtakes", False),
+    ):
+        if column not in means:
+            continue
+        curve = means[alone == solo]
+        for axis in CURVE_AXES:
+            steps = curve.index if axis == "eval" else curve[axis]
+            parts.append(_rows(measure, axis, steps, curve[column]))
+    windows = collisions.per_window(trial)
+    for measure in (WALL, CONTACTS):
+        parts.append(_rows(measure, WINDOW_AXIS, windows["multi_step"], windows[measure]))
+    full = means.loc[~alone, "steps"]
+    last = [int(trial.evals["env_step"].max())]
+    parts.append(_rows(FINAL, "env_step", last, [full.iloc[-settings().final_evals :].mean()]))
+    parts.append(_rows(AREA, "env_step", last, [full.mean()]))
+    rows = pd.concat(parts, ignore_index=True)
+    rows.insert(0, "seed", trial.seed)
+    rows.insert(0, "condition", condition)
+    return rows
+
+
+def of(cond: Condition) -> pd.DataFrame:
+    """The condition's rows of the table, computed once per condition."""
+    if cond.measures is None:
+        cond.measures = pd.concat(
+            [_trial_rows(cond.name, t) for t in cond.trials], ignore_index=True
+        )
+    return cond.measures
+
+
+def table(exp: Experiment) -> pd.DataFrame:
+    """The experiment's table: every condition's rows."""
+    return pd.concat([of(c) for c in exp.conditions.values()], ignore_index=True)
+
+
+def _select(cond: Condition, seed: int, measure: str, axis: str) -> pd.DataFrame:
+    rows = of(cond)
+    mask = (rows["seed"] == seed) & (rows["measure"] == measure) & (rows["axis"] == axis)
+    return rows[mask]
+
+
+def curve(cond: Condition, trial: TrialData, measure: str) -> pd.DataFrame:
+    """One trial's evaluation curve of `measure`: indexed by evaluation, its environment
+    and three-robot steps and the value."""
+    parts = {axis: _select(cond, trial.seed, measure, axis) for axis in CURVE_AXES}
+    frame = pd.DataFrame(
+        {
+            "env_step": parts["env_step"]["step"].to_numpy(),
+            "multi_step": parts["multi_step"]["step"].to_numpy(),
+            "value": parts["eval"]["value"].to_numpy(),
+        },
+        index=pd.Index(parts["eval"]["step"].to_numpy(), name="eval"),
+    )
+    return frame
+
+
+def windows(cond: Condition, trial: TrialData, measure: str) -> pd.Series:
+    """One trial's count of `measure` (WALL, CONTACTS) per three-robot window, indexed by
+    the window's three-robot step."""
+    rows = _select(cond, trial.seed, measure, WINDOW_AXIS)
+    return pd.Series(rows["value"].to_numpy(), index=pd.Index(rows["step"].to_numpy()))
+
+
+def own(cond: Condition, trial: TrialData, measure: str) -> float:
+    """A trial's own measure (FINAL, AREA)."""
+    return float(_select(cond, trial.seed, measure, "env_step")["value"].iloc[0])
+
+
+def per_trial(cond: Condition, measure: str) -> np.ndarray:
+    """A trial's own measure (FINAL, AREA), one per trial in the condition's order."""
+    return np.array([own(cond, t, measure) for t in cond.trials])
 
 
 def last_evaluations(cond: Condition) -> list[pd.Series]:
     """Per trial: the mean test-run steps of its last `final_evals` evaluations with all
     robots."""
     return [
-        figures.eval_means(t).query("~solo")["steps"].iloc[-settings().final_evals :]
-        for t in cond.trials
+        curve(cond, t, TEST_STEPS)["value"].iloc[-settings().final_evals :] for t in cond.trials
     ]
 
 
 def final_scores(cond: Condition) -> np.ndarray:
     """Per trial: the mean test-run steps of its last evaluations with all robots."""
-    return np.array([last.mean() for last in last_evaluations(cond)])
+    return per_trial(cond, FINAL)
 
 
 def evaluation_noise_share(cond: Condition) -> float:
@@ -52,23 +176,40 @@ def finals_by_seed(exp: Experiment) -> dict[str, dict[int, float]]:
 
 
 def learning_area(cond: Condition) -> np.ndarray:
-    """Per trial: `figures.area`, (c)'s measure (higher = faster)."""
-    return np.array([figures.area(t) for t in cond.trials])
+    """Per trial: the mean test-run steps over every evaluation with all robots, the area
+    under its Fig. 9 curve that verdict (c) compares (higher = learned faster)."""
+    return per_trial(cond, AREA)
 
 
 def steps_to_target(cond: Condition) -> dict[str, float]:
     """Steps until the mean curve (over seeds) first reaches the target, both ways."""
-    df = pd.concat([figures.eval_means(t).assign(seed=t.seed) for t in cond.trials])
-    df = (
-        df[~df["solo"]]
-        .groupby("eval")
-        .agg(
-            env_step=("env_step", "first"),
-            multi_step=("multi_step", "first"),
-            steps=("steps", "mean"),
-        )
+    df = pd.concat([curve(cond, t, TEST_STEPS) for t in cond.trials]).groupby(level="eval")
+    mean = df.agg(
+        env_step=("env_step", "first"),
+        multi_step=("multi_step", "first"),
+        steps=("value", "mean"),
     )
     return {
-        axis: first_reaching(df[axis], df["steps"], settings().target_steps)
+        axis: first_reaching(mean[axis], mean["steps"], settings().target_steps)
         for axis in ("multi_step", "env_step")
     }
+
+
+def by_third(cond: Condition, trial: TrialData, measure: str) -> np.ndarray:
+    """The mean per window of `measure` (WALL, CONTACTS) in each third of three-robot
+    training. (3,)."""
+    rows = windows(cond, trial, measure).to_numpy(dtype=np.float64)
+    return np.array([part.mean() for part in np.array_split(rows, len(collisions.PHASES))])
+
+
+def phase_test(cond: Condition) -> collisions.PhaseTest:
+    """One condition's collisions per window by third, and verdict (a)'s two paired falls."""
+    walls = np.array([by_third(cond, t, WALL) for t in cond.trials])
+    robots = np.array([by_third(cond, t, CONTACTS) for t in cond.trials])
+    return collisions.PhaseTest(
+        walls,
+        robots,
+        paired(walls[:, 0], walls[:, 1]),
+        paired(robots[:, 1], robots[:, 2]),
+        all(collisions.contacts(t)[1] for t in cond.trials),
+    )

@@ -19,7 +19,7 @@ from typing import Final
 
 import numpy as np
 
-from mrbench.report import figures, stages
+from mrbench.report import measures, stages
 from mrbench.report.aggregate import Condition, Experiment, TrialData
 from mrbench.report.collisions import JAMMED, counterclockwise_share, jammed_windows
 from mrbench.report.settings import settings
@@ -63,7 +63,7 @@ def _late_ended_by_slow(cond: Condition, trial: TrialData, robots: Robots) -> fl
     credited ends in a fixed order instead of to the robot that made the contact."""
     if "partner" not in trial.evals:
         return float("nan")
-    means = figures.eval_means(trial).query("~solo")
+    means = measures.curve(cond, trial, measures.TEST_STEPS)
     late = means.index[-settings().late(len(means)) :]
     ev = trial.evals[trial.evals["eval"].isin(late)]
     return float(100 * stages.ended_by(ev, robots.slow).mean())
@@ -72,16 +72,16 @@ def _late_ended_by_slow(cond: Condition, trial: TrialData, robots: Robots) -> fl
 def _equal_env_steps(cond: Condition, trial: TrialData, robots: Robots) -> float:
     """(c)'s measure over the three-robot evaluations inside `robots.shared`: the two
     conditions compared at the same environment steps (NaN: none inside)."""
-    means = figures.eval_means(trial).query("~solo")
+    means = measures.curve(cond, trial, measures.TEST_STEPS)
     first, last = robots.shared
     inside = means[(means["env_step"] >= first) & (means["env_step"] <= last)]
-    return float(inside["steps"].mean()) if len(inside) else float("nan")
+    return float(inside["value"].mean()) if len(inside) else float("nan")
 
 
 MEASURES: Final = (
     Measure(
         "(c)'s measure: mean test-run steps over the three-robot evaluations",
-        lambda cond, trial, robots: figures.area(trial),
+        lambda cond, trial, robots: measures.own(cond, trial, measures.AREA),
     ),
     Measure(
         "(c)'s measure at equal environment steps: mean test-run steps over the three-robot "
@@ -129,7 +129,9 @@ def robots(exp: Experiment) -> Robots | None:
     if not all(spans.values()):
         return None
     evaluated = [
-        figures.eval_means(t).query("~solo")["env_step"] for t in without.trials + cond.trials
+        measures.curve(c, t, measures.TEST_STEPS)["env_step"]
+        for c in (without, cond)
+        for t in c.trials
     ]
     shared = (max(int(e.min()) for e in evaluated), min(int(e.max()) for e in evaluated))
     return Robots(order[0], order[1:], spans, shared)

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from mrbench.report import collisions, stages, verdicts
+from mrbench.report import collisions, measures, stages, verdicts
 from mrbench.report.aggregate import Condition, Experiment
 from mrbench.report.stats import paired, smallest_p
 
@@ -19,7 +19,7 @@ Finals = dict[str, dict[int, float]]  # condition → seed → final score (meas
 
 def _row(name: str, cond: Condition, seeds: list[int], finals: dict[int, float]) -> dict:
     trials = [t for t in cond.trials if t.seed in seeds]
-    thirds = np.array([collisions.by_third(t, "contacts") for t in trials])  # (S, 3)
+    thirds = np.array([measures.by_third(cond, t, measures.CONTACTS) for t in trials])  # (S, 3)
     return {
         "world": name,
         "n": len(trials),
@@ -28,7 +28,7 @@ def _row(name: str, cond: Condition, seeds: list[int], finals: dict[int, float])
         ),
         "robot contacts / window, thirds": " / ".join(f"{v:.1f}" for v in thirds.mean(axis=0)),
         "walls / window, last third": stages.band(
-            [collisions.by_third(t, "wall")[2] for t in trials]
+            [measures.by_third(cond, t, measures.WALL)[2] for t in trials]
         ),
         "final score": stages.band([finals[t.seed] for t in trials]),
     }

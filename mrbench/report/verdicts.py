@@ -12,7 +12,6 @@ import pandas as pd
 
 from mrbench.report import measures
 from mrbench.report.aggregate import Condition, Experiment
-from mrbench.report.collisions import phase_test
 from mrbench.report.settings import settings
 from mrbench.report.stats import Paired, prob_improvement
 
@@ -93,7 +92,7 @@ def walls_then_robots(cond: Condition | None) -> Verdict:
     """Verdict (a) on `cond`, the no-curriculum trials."""
     if cond is None or len(cond.trials) < 2:
         return A.give("inconclusive", "needs the no-curriculum trials of at least 2 seeds")
-    test = phase_test(cond)
+    test = measures.phase_test(cond)
     n = len(cond.trials)
     unit = "contacts" if test.counted else "contacts (robot collisions / 2)"
     numbers = (
