@@ -27,6 +27,20 @@ def tiny(*overrides: str) -> DictConfig:
     return compose([*TINY, *overrides])
 
 
+def command(*args: str | Path) -> subprocess.CompletedProcess:
+    """`mrbench ARGS` in this process (typer's runner), with a subprocess's returncode,
+    stdout and stderr: a second or two less than a new interpreter per call. An exception
+    the command lets through is raised here, where a user would see its traceback."""
+    from typer.testing import CliRunner
+
+    from mrbench.cli import app
+
+    done = CliRunner().invoke(app, [str(a) for a in args])
+    if done.exception is not None and not isinstance(done.exception, SystemExit):
+        raise done.exception
+    return subprocess.CompletedProcess(list(args), done.exit_code, done.stdout, done.stderr)
+
+
 def mrbench(tmp: Path, *args: str, runs: Path | None = None) -> subprocess.CompletedProcess:
     """`mrbench run ARGS` in tmp (Hydra's outputs/ go there), trials into runs (tmp/runs)."""
     command = [sys.executable, "-m", "mrbench.cli", "run", *args, f"run.dir={runs or tmp / 'runs'}"]

@@ -40,11 +40,17 @@ def test_every_experiment_composes_for_each_of_its_jobs(experiment: str) -> None
         "confirm_curriculum": (10, {"slow_first"}, "confirm"),
         "selfcheck": (4, paper, "paper_world"),  # the first steps of the paper's trials
     }.get(experiment, (4, paper, experiment))
-    conditions, folders = set(), set()
+    # each condition's first and last seed composed (the checks run on each), the jobs
+    # between differ from them in the seed alone
+    by_condition: dict[tuple[str, ...], list[list[str]]] = {}
     for job in jobs:
-        cfg = compose(job)
-        folders.add(cfg.run.experiment)
-        conditions.add(cfg.curriculum.name)
+        by_condition.setdefault(tuple(o for o in job if not o.startswith("seed=")), []).append(job)
+    conditions, folders = set(), set()
+    for same in by_condition.values():
+        for job in {id(j): j for j in (same[0], same[-1])}.values():
+            cfg = compose(job)
+            folders.add(cfg.run.experiment)
+            conditions.add(cfg.curriculum.name)
     assert (len(jobs), conditions, folders) == (expected[0], expected[1], {expected[2]})
 
 
@@ -169,8 +175,11 @@ def test_a_folder_of_another_config_is_refused(store: Path, tmp_path: Path) -> N
     (line,) = result.stderr.strip().splitlines()
     assert "agent.gamma" in line and "run.fresh=true" in line
     assert csvs(folder) == before
-    again = mrbench(tmp_path, *TINY, "run.fresh=true")
-    assert again.returncode == 0 and "complete" in again.stdout
+    from mrbench.run.job import execute
+
+    again = execute(tiny("run.fresh=true", f"run.dir={store}"), [])  # the way out it names
+    assert again["status"] == "complete" and "gamma: 0.95" in stored.read_text()
+    assert csvs(folder) == before  # the same trial again: same seed, same config
 
 
 def test_a_trial_stored_before_the_variant_keys_still_resumes_and_pools(
@@ -192,6 +201,21 @@ def test_a_trial_stored_before_the_variant_keys_still_resumes_and_pools(
     assert not experiment.excluded
 
 
+def test_a_trial_whose_network_does_not_fit_fails_as_a_result_not_an_exception(
+    tmp_path: Path,
+) -> None:
+    """The fast half of the failing sweep below: a trial's own failure comes back as its
+    result, so the sweep's next job runs. Fails where the error escapes `execute`."""
+    from mrbench.run.job import execute
+
+    cfg = tiny("agent.network.kernel=30", f"run.dir={tmp_path / 'runs'}")
+    result = execute(cfg, ["agent.network.kernel=30"])
+    assert result["status"] == "failed" and result["error"]
+    (folder,) = (tmp_path / "runs" / "tiny").glob("*/seed=0")
+    assert TrialFolder(folder).meta()["status"] == "failed"
+
+
+@pytest.mark.slow
 def test_a_failing_trial_does_not_stop_the_sweep(tmp_path: Path) -> None:
     # a 30 × 30 kernel does not fit a 27 × 48 image: that trial fails as it builds its network
     result = mrbench(

@@ -5,19 +5,13 @@ recording; it never deletes a file."""
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 from typer.testing import CliRunner
 
 from mrbench.cli import app
 from mrbench.store.runs import TrialFolder
-
-
-def cli(*args: str | Path) -> subprocess.CompletedProcess:
-    command = [sys.executable, "-m", "mrbench.cli", *map(str, args)]
-    return subprocess.run(command, capture_output=True, text=True, check=False)
+from tests.conftest import command as cli
 
 
 def files(folder: Path) -> dict[str, bytes]:

@@ -37,9 +37,13 @@ def test_bad_overrides_are_one_line_and_write_nothing(
     assert not (tmp_path / "runs").exists()
 
 
-def test_a_complete_trial_without_its_meta_is_not_trained_again(tmp_path: Path) -> None:
-    assert mrbench(tmp_path, *TINY).returncode == 0
-    (folder,) = (tmp_path / "runs" / "tiny").glob("*/seed=0")
+def test_a_complete_trial_without_its_meta_is_not_trained_again(
+    tiny_runs: Path, tmp_path: Path
+) -> None:
+    import shutil
+
+    shutil.copytree(tiny_runs, tmp_path / "runs")  # TINY's trial (seed 0, none) among them
+    (folder,) = (tmp_path / "runs" / "tiny").glob("curriculum=none/seed=0")
     before = (folder / "eval.csv").read_bytes()
     (folder / "meta.json").unlink()
     done = mrbench(tmp_path, *TINY)
@@ -115,28 +119,21 @@ def test_a_report_with_a_cut_table_names_the_trial_it_leaves_out(
     # the whole command on the cut that once ended in a KeyError (pick_runs): eval.csv
     # without its last evaluation, cut at a line end so the table looks whole
     import shutil
-    import subprocess
-    import sys
 
     runs = tmp_path / "runs"
     shutil.copytree(tiny_runs, runs)
     (folder,) = runs.glob("tiny/curriculum=none/seed=0")
     _cut(folder / "eval.csv", "last evaluation")
-    command = [sys.executable, "-m", "mrbench.cli", "report", str(runs), "--out", "out"]
-    done = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, check=False)
-    assert done.returncode == 0 and "Traceback" not in done.stderr, done.stderr[-1500:]
+    done = _cli("report", runs, "--out", tmp_path / "out")  # raises where it once did
+    assert done.returncode == 0, done.stderr[-1500:]
     summary = (tmp_path / "out" / "tiny" / "summary.md").read_text()
     assert f"excluded `{folder}`: unusable tables" in summary, summary[:800]
     assert "curriculum=none` (without curriculum): 1 complete, seeds 1" in summary
 
 
 def test_a_report_onto_a_file_is_refused(tiny_runs: Path, tmp_path: Path) -> None:
-    import subprocess
-    import sys
-
     (tmp_path / "out").write_text("mine\n")
-    command = [sys.executable, "-m", "mrbench.cli", "report", str(tiny_runs), "--out", "out"]
-    done = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, check=False)
+    done = _cli("report", tiny_runs, "--out", tmp_path / "out")
     assert done.returncode == 2 and "a file, not a folder" in done.stderr
     assert (tmp_path / "out").read_text() == "mine\n"
 
@@ -158,11 +155,16 @@ def test_a_report_that_fails_writes_nothing(
 
 
 def _cli(*args: str | Path, cwd: Path | None = None):
+    """The command in this process, or with `cwd` in a process of its own started there."""
     import subprocess
     import sys
 
-    command = [sys.executable, "-m", "mrbench.cli", *map(str, args)]
-    return subprocess.run(command, cwd=cwd, capture_output=True, text=True, check=False)
+    from tests.conftest import command
+
+    if cwd is None:
+        return command(*args)
+    command_line = [sys.executable, "-m", "mrbench.cli", *map(str, args)]
+    return subprocess.run(command_line, cwd=cwd, capture_output=True, text=True, check=False)
 
 
 @pytest.mark.parametrize("command", ["ls", "report", "archive", "view", "video", "retest"])

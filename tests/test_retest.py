@@ -4,8 +4,6 @@ protocol (which reproduces its last evaluation) or a changed one."""
 from __future__ import annotations
 
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import pandas as pd
@@ -14,11 +12,7 @@ import pytest
 from mrbench.errors import ConfigError
 from mrbench.retest import retest, retest_config
 from mrbench.store.runs import retest_name
-
-
-def cli(*args: str | Path) -> subprocess.CompletedProcess:
-    command = [sys.executable, "-m", "mrbench.cli", *map(str, args)]
-    return subprocess.run(command, capture_output=True, text=True, check=False)
+from tests.conftest import command as cli
 
 
 @pytest.fixture
