@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import fcntl
 import os
 import subprocess
@@ -39,6 +40,13 @@ def command(*args: str | Path) -> subprocess.CompletedProcess:
     if done.exception is not None and not isinstance(done.exception, SystemExit):
         raise done.exception
     return subprocess.CompletedProcess(list(args), done.exit_code, done.stdout, done.stderr)
+
+
+def refused(tmp: Path, *args: str) -> subprocess.CompletedProcess:
+    """`mrbench run ARGS` in this process, in tmp, trials into tmp/runs: for input the
+    pre-check refuses before Hydra starts (input it lets through runs its trial here)."""
+    with contextlib.chdir(tmp):
+        return command("run", *args, f"run.dir={tmp / 'runs'}")
 
 
 def mrbench(tmp: Path, *args: str, runs: Path | None = None) -> subprocess.CompletedProcess:

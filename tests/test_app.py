@@ -18,7 +18,7 @@ from rerun.chunk import RrdReader
 from mrbench.config import compose, group_options
 from mrbench.run.precheck import expand
 from mrbench.store.runs import TrialFolder
-from tests.conftest import TINY, mrbench, tiny
+from tests.conftest import TINY, mrbench, refused, tiny
 
 
 def csvs(folder: Path) -> tuple[bytes, bytes]:
@@ -60,9 +60,7 @@ def test_the_paper_experiment_is_the_papers_sizes() -> None:
     assert [s.steps for s in cfg.curriculum.stages][:2] == [10_000, 6_000]
 
 
-def test_a_sweep_runs_every_trial_and_a_second_run_trains_nothing(
-    tiny_sweep: tuple[Path, str], tmp_path: Path
-) -> None:
+def test_a_sweep_runs_every_trial(tiny_sweep: tuple[Path, str], tmp_path: Path) -> None:
     store, stdout = tiny_sweep[0] / "runs", tiny_sweep[1]  # `mrbench run -m +experiment=tiny`
     folders = sorted((store / "tiny").glob("*/seed=*"))
     assert len(folders) == 4
@@ -79,6 +77,14 @@ def test_a_sweep_runs_every_trial_and_a_second_run_trains_nothing(
         }
         assert [p.name for p in (folder / "checkpoints").iterdir()] == ["final.pt"]
     assert stdout.count("complete") == 4
+
+
+@pytest.mark.slow  # a second sweep; one complete trial's skip is tested in-process below
+def test_a_second_run_of_a_sweep_trains_nothing(
+    tiny_sweep: tuple[Path, str], tmp_path: Path
+) -> None:
+    store = tiny_sweep[0] / "runs"
+    folders = sorted((store / "tiny").glob("*/seed=*"))
     before = {f: csvs(f) for f in folders}
     second = mrbench(tmp_path, "-m", *TINY, runs=store)
     assert second.returncode == 0 and second.stdout.count("skipped") == 4
@@ -194,8 +200,12 @@ def test_a_trial_stored_before_the_variant_keys_still_resumes_and_pools(
         old = [x for x in lines if "hand_over:" not in x and "restart_epsilon:" not in x]
         assert len(old) < len(lines)
         stored.write_text("".join(old))
-    result = mrbench(tmp_path, *TINY)  # seed 0, no curriculum: complete, so skipped
-    assert result.returncode == 0 and "skipped" in result.stdout, result.stderr[-2000:]
+    from mrbench.run.job import execute
+
+    before = csvs(store / "tiny" / "curriculum=none" / "seed=0")
+    result = execute(tiny(f"run.dir={store}"), [])  # seed 0, no curriculum: complete
+    assert result["status"] == "skipped", result
+    assert csvs(store / "tiny" / "curriculum=none" / "seed=0") == before
     (experiment,) = load([store]).values()
     assert all(len(c.trials) == 2 for c in experiment.conditions.values())  # seeds 0 and 1
     assert not experiment.excluded
@@ -256,7 +266,7 @@ def test_a_failing_trial_does_not_stop_the_sweep(tmp_path: Path) -> None:
 def test_bad_input_is_one_line_exit_2_and_nothing_under_runs(
     tmp_path: Path, args: list[str], named: str
 ) -> None:
-    result = mrbench(tmp_path, *TINY, *args)
+    result = refused(tmp_path, *TINY, *args)
     assert result.returncode == 2
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and named in lines[0], result.stderr
@@ -325,6 +335,7 @@ def _checkpointed(runs: Path) -> set[Path]:
     return {p.parent.parent for p in runs.glob("tiny/*/*/checkpoints/ckpt-*")}
 
 
+@pytest.mark.slow  # a sweep's workers; one trial's SIGTERM is tested below by default
 @pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads processes from /proc")
 def test_sigterm_to_a_sweep_stops_its_running_trials_and_leaves_no_worker_training(
     tmp_path: Path,

@@ -157,14 +157,14 @@ def test_the_plans_trials_land_in_the_folders_its_report_reads() -> None:
         ("confirm_curriculum", plan().curriculum, 30_000),
     ):
         jobs = expand([f"+experiment={experiment}"], multirun=False)
-        seeds = []
-        for job in jobs:
+        seeds = [int(o.split("=")[1]) for job in jobs for o in job if o.startswith("seed=")]
+        assert seeds == plan().seeds == list(range(10, 20))
+        for job in (jobs[0], jobs[-1]):  # the jobs between differ in the seed alone
             cfg = compose(job)
             assert (cfg.train.steps, cfg.agent.precision) == (steps, "fp32")
             assert (cfg.robots.restart.turn, cfg.robots.contact) == ("clockwise", "maker")
             assert trial_dir(cfg, job).parts[-3:-1] == (plan().experiment, name)
-            seeds.append(cfg.seed)
-        assert seeds == plan().seeds == list(range(10, 20))
+            assert cfg.seed == int(next(o for o in job if o.startswith("seed=")).split("=")[1])
 
 
 def _drop(node: Any, dotted: str) -> None:

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from mrbench.store.runs import TrialFolder
-from tests.conftest import TINY, mrbench
+from tests.conftest import TINY, mrbench, refused
 
 
 @pytest.mark.parametrize(
@@ -30,7 +30,7 @@ from tests.conftest import TINY, mrbench
 def test_bad_overrides_are_one_line_and_write_nothing(
     tmp_path: Path, override: str, named: str
 ) -> None:
-    done = mrbench(tmp_path, *TINY, override)
+    done = refused(tmp_path, *TINY, override)
     assert done.returncode == 2, done.stdout[-500:]
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1 and named in lines[0], done.stderr

@@ -154,12 +154,13 @@ class _Snapshot(trial.Hook):
 @pytest.mark.parametrize(
     ("at", "curriculum"),
     [
-        (30, "slow_first"),  # mid-stage
         (25, "slow_first"),  # mid-window (a signal's checkpoint): the window so far is kept
-        (15, "slow_first"),  # mid-window in stage 1
-        (20, "slow_first"),  # at a stage's end
-        (20, "slow_first_best"),  # the best network is kept in the checkpoint, frozen after
-        (20, "slow_first_eps"),  # stage 3's ε restart comes after the resume
+        (20, "slow_first_best"),  # at a stage's end; the best network kept, frozen after
+        # the same behaviour at other points, in `make test-all`
+        pytest.param(30, "slow_first", marks=pytest.mark.slow),  # mid-stage
+        pytest.param(15, "slow_first", marks=pytest.mark.slow),  # mid-window in stage 1
+        pytest.param(20, "slow_first", marks=pytest.mark.slow),  # at a stage's end
+        pytest.param(20, "slow_first_eps", marks=pytest.mark.slow),  # ε restarts after it
     ],
 )
 def test_resuming_from_a_checkpoint_is_bit_identical(at: int, curriculum: str) -> None:
