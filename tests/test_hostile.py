@@ -205,11 +205,17 @@ def test_a_half_written_checkpoint_is_cleared_on_the_next_run(
     assert not left.exists()
 
 
-def test_a_trial_in_a_log_file_prints_plain_progress_lines(tmp_path: Path) -> None:
-    done = mrbench(tmp_path, *TINY, "run.progress_every=0.000001")  # stderr is a pipe here
-    lines = [line for line in done.stderr.splitlines() if " steps (" in line and "ETA" in line]
-    assert done.returncode == 0 and len(lines) >= 5, done.stderr[-800:]
-    assert "\r" not in done.stderr
+def test_a_trial_in_a_log_file_prints_plain_progress_lines(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from mrbench.run.job import execute
+    from tests.conftest import tiny
+
+    cfg = tiny("run.progress_every=0.000001", f"run.dir={tmp_path / 'runs'}")
+    assert execute(cfg, [])["status"] == "complete"
+    stderr = capsys.readouterr().err  # not a terminal here, as in a log file
+    lines = [line for line in stderr.splitlines() if " steps (" in line and "ETA" in line]
+    assert len(lines) >= 5 and "\r" not in stderr, stderr[-800:]
 
 
 def test_device_cuda_without_a_driver_is_refused_without_torch(tmp_path: Path) -> None:
