@@ -95,11 +95,6 @@ def of(cond: Condition) -> pd.DataFrame:
     return cond.measures
 
 
-def table(exp: Experiment) -> pd.DataFrame:
-    """The experiment's table: every condition's rows."""
-    return pd.concat([of(c) for c in exp.conditions.values()], ignore_index=True)
-
-
 def _select(cond: Condition, seed: int, measure: str, axis: str) -> pd.DataFrame:
     rows = of(cond)
     mask = (rows["seed"] == seed) & (rows["measure"] == measure) & (rows["axis"] == axis)
@@ -110,7 +105,7 @@ def curve(cond: Condition, trial: TrialData, measure: str) -> pd.DataFrame:
     """One trial's evaluation curve of `measure`: indexed by evaluation, its environment
     and three-robot steps and the value."""
     parts = {axis: _select(cond, trial.seed, measure, axis) for axis in CURVE_AXES}
-    frame = pd.DataFrame(
+    return pd.DataFrame(
         {
             "env_step": parts["env_step"]["step"].to_numpy(),
             "multi_step": parts["multi_step"]["step"].to_numpy(),
@@ -118,7 +113,6 @@ def curve(cond: Condition, trial: TrialData, measure: str) -> pd.DataFrame:
         },
         index=pd.Index(parts["eval"]["step"].to_numpy(), name="eval"),
     )
-    return frame
 
 
 def windows(cond: Condition, trial: TrialData, measure: str) -> pd.Series:
