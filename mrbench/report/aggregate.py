@@ -51,6 +51,8 @@ class Condition:
     trials: list[TrialData]
     # its rows of the report's table of measures (measures.of), computed once
     measures: pd.DataFrame | None = field(default=None, repr=False, compare=False)
+    # its rows' positions by (seed, measure, axis) (measures._select), computed once
+    index: dict | None = field(default=None, repr=False, compare=False)
 
     @property
     def curriculum(self) -> str:

@@ -32,13 +32,16 @@ def contacts(trial: TrialData) -> tuple[pd.Series, bool]:
     return train["robot"].astype(float) / 2, False
 
 
+def everyone(present: pd.Series, trial: TrialData) -> pd.Series:
+    """Whether each row's `present` robots are all the robots of the trial."""
+    robots = set(trial.config["robots"]["agents"])
+    return present.map(lambda p: set(str(p).split(",")) == robots)
+
+
 def three_robot(trial: TrialData) -> pd.DataFrame:
     """The training rows with every robot present, with `contacts` as events."""
-    everyone = set(trial.config["robots"]["agents"])
-    train = trial.train.copy()
-    train["contacts"] = contacts(trial)[0]
-    full = train["present"].map(lambda p: set(str(p).split(",")) == everyone)
-    return train[full]
+    full = everyone(trial.train["present"], trial)
+    return trial.train[full].assign(contacts=contacts(trial)[0][full])
 
 
 def per_window(trial: TrialData) -> pd.DataFrame:

@@ -17,16 +17,14 @@ from pathlib import Path
 from typing import Any, Final
 
 import numpy as np
-import pandas as pd
 from scipy import stats
 
-from mrbench.report import confirm
+from mrbench.report import confirm, measures
 from mrbench.report.aggregate import Condition, Experiment, ReportError, TrialData, load
-from mrbench.report.collisions import three_robot
 from mrbench.report.recount import last_traced
 from mrbench.report.settings import settings
 from mrbench.report.stages import ended_by
-from mrbench.report.stats import detectable_difference, mean_band
+from mrbench.report.stats import detectable_difference
 from mrbench.store.runs import config_diff
 
 AGREES: Final = "agrees"
@@ -39,6 +37,8 @@ POWER: Final = 0.8
 # config keys that make two conditions of one name different experiments: compare refuses
 REFUSED: Final = ("arena.", "robots.", "reward.", "curriculum.", "camera.")
 IGNORED: Final = ("seed", "run.")  # never part of a condition's identity
+# one trial's value of a measure, read from its condition's table of measures
+Measure = Callable[[Condition, TrialData], float]
 
 
 class CompareError(ValueError):
@@ -58,47 +58,41 @@ class Row:
     word: str
 
 
-def _thirds(column: str, third: int) -> Callable[[TrialData], float]:
-    def measure(trial: TrialData) -> float:
-        series = three_robot(trial)[column]
-        if len(series) < 3:  # not yet three windows with every robot (a curriculum's stage 1)
-            return float("nan")
-        return float(confirm.thirds(series)[third])
+def _thirds(measure: str, third: int) -> Measure:
+    def value(cond: Condition, trial: TrialData) -> float:
+        if len(measures.windows(cond, trial, measure)) < 3:
+            return float("nan")  # not yet three windows with every robot (a curriculum's stage 1)
+        return float(measures.by_third(cond, trial, measure)[third])
 
-    return measure
+    return value
 
 
-def _late_passes(trial: TrialData) -> float:
+def _late_passes(cond: Condition, trial: TrialData) -> float:
     return confirm.late_passes(trial, confirm.ALL)[0]
 
 
-def _traced_passes(trial: TrialData) -> float:
+def _traced_passes(cond: Condition, trial: TrialData) -> float:
     found = last_traced(trial)
     return float(np.mean(found[1])) if found else float("nan")
 
 
-def _area(trial: TrialData) -> float:
-    return confirm.score_over(trial, confirm.ALL, "multi_step", 0, confirm.ALL)
+def _own(measure: str) -> Measure:
+    return lambda cond, trial: measures.own(cond, trial, measure)
 
 
-def _final(trial: TrialData) -> float:
-    return confirm.final_score(trial, confirm.ALL)
-
-
-Measure = Callable[[TrialData], float]
 PASSES: Final = {
     "late": "(b) confirmed passes per late test run",
     "traced": "(b) confirmed passes per test run of the last traced evaluation",
 }
 MEASURES: Final[dict[str, Measure]] = {
     **{
-        f"(a) {what} per window, {name} third": _thirds(column, i)
-        for what, column in (("walls", "wall"), ("contacts", "contacts"))
+        f"(a) {what} per window, {name} third": _thirds(measure, i)
+        for what, measure in (("walls", measures.WALL), ("contacts", measures.CONTACTS))
         for i, name in enumerate(("first", "middle", "last"))
     },
     PASSES["late"]: _late_passes,
-    "(c) mean test-run steps over the three-robot evaluations": _area,
-    "(c) final score": _final,
+    "(c) mean test-run steps over the three-robot evaluations": _own(measures.AREA),
+    "(c) final score": _own(measures.FINAL),
 }
 
 
@@ -126,7 +120,7 @@ def stage_values(trial: TrialData) -> dict[str, float]:
 def _stage_measures(cond: Condition) -> dict[str, Measure]:
     """The stage table's measures, named from the condition's first trial."""
     return {
-        name: (lambda t, name=name: stage_values(t).get(name, float("nan")))
+        name: (lambda c, t, name=name: stage_values(t).get(name, float("nan")))
         for name in stage_values(cond.trials[0])
     }
 
@@ -172,7 +166,7 @@ def word(diff: confirm.Interval, close: tuple[float, float], p: float, margin: f
     return TOO_FEW
 
 
-def measures(mine: Condition, ref: Condition) -> dict[str, Measure]:
+def compared(mine: Condition, ref: Condition) -> dict[str, Measure]:
     """What is compared for a pair of conditions: (b) from eval.csv's `passes` where every
     trial of both has them, else both counted again from their last traced evaluation."""
     out = dict(MEASURES)
@@ -190,9 +184,9 @@ def compare_condition(name: str, mine: Condition, ref: Condition) -> tuple[list[
     """One row per measure both sides have; and the measures left out because every seed
     of both sides has the same value (nothing to compare: no passes yet, say)."""
     rows, constant = [], []
-    for measure, of in measures(mine, ref).items():
-        x = np.array([of(t) for t in mine.trials], dtype=np.float64)
-        y = np.array([of(t) for t in ref.trials], dtype=np.float64)
+    for measure, of in compared(mine, ref).items():
+        x = np.array([of(mine, t) for t in mine.trials], dtype=np.float64)
+        y = np.array([of(ref, t) for t in ref.trials], dtype=np.float64)
         x, y = x[~np.isnan(x)], y[~np.isnan(y)]
         if len(y) == 0 or len(x) == 0:
             continue
@@ -531,17 +525,6 @@ def terminal(result: Comparison) -> list[str]:
 # --- overlays --------------------------------------------------------------------------
 
 
-def _train_band(cond: Condition, column: str) -> pd.DataFrame:
-    """Per three-robot training window: the mean over seeds of `column` and its band."""
-    wide = pd.concat(
-        [three_robot(t).set_index("env_step")[column].rename(t.seed) for t in cond.trials],
-        axis=1,
-        join="inner",
-    )
-    mean, low, high = mean_band(wide.to_numpy().T)
-    return pd.DataFrame({"mean": mean, "low": low, "high": high}, index=wide.index)
-
-
 def overlays(result: Comparison, out: Path) -> list[Path]:
     """Fig. 9 and Fig. 6 with MINE's mean curves as lines over REF's 95 % bands."""
     import matplotlib
@@ -549,7 +532,7 @@ def overlays(result: Comparison, out: Path) -> list[Path]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from mrbench.report.figures import alone, eval_band, save
+    from mrbench.report.figures import alone, eval_band, fig6_table, save
 
     written = []
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.2), sharey=True, constrained_layout=True)
@@ -583,18 +566,22 @@ def overlays(result: Comparison, out: Path) -> list[Path]:
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.2), constrained_layout=True)
     for k, pair in enumerate(result.pairs):
         colour, name = f"C{k}", pair.name
+        ref, mine = fig6_table(pair.ref), fig6_table(pair.mine)  # per three-robot window
         for ax, column, what in zip(
-            axes, ("wall", "contacts"), ("walls", "robot contacts"), strict=True
+            axes, ("wall", "robot"), ("walls", "robot contacts"), strict=True
         ):
-            ref = _train_band(pair.ref, column)
-            mine = _train_band(pair.mine, column)
             if ref.empty or mine.empty:
                 continue
             ax.fill_between(
-                ref.index, ref["low"], ref["high"], color=colour, alpha=0.2, label=f"REF {name}"
+                ref.index,
+                ref[f"{column}_low"],
+                ref[f"{column}_high"],
+                color=colour,
+                alpha=0.2,
+                label=f"REF {name}",
             )
-            ax.plot(mine.index, mine["mean"], "-", color=colour, label=f"MINE {name}")
-            ax.set(xlabel="environment steps", ylabel=f"{what} per 500-step window")
+            ax.plot(mine.index, mine[f"{column}_mean"], "-", color=colour, label=f"MINE {name}")
+            ax.set(xlabel="training steps with all robots", ylabel=f"{what} per window")
             ax.grid(alpha=0.3)
             ax.legend(fontsize=8)
     fig.suptitle("Fig. 6: MINE's mean collisions per window (lines) over REF's bands")

@@ -32,25 +32,11 @@ CURVE_AXES: Final = ("eval", "env_step", "multi_step")
 WINDOW_AXIS: Final = "multi_step"
 
 
-def _full(present: pd.Series, trial: TrialData) -> pd.Series:
-    """Whether each row's `present` robots are all the robots of the trial."""
-    everyone = set(trial.config["robots"]["agents"])
-    return present.map(lambda p: set(str(p).split(",")) == everyone)
+Part = tuple[str, str, object, object]  # (measure, axis, steps, values) of one trial
 
 
-def _rows(measure: str, axis: str, steps: object, values: object) -> pd.DataFrame:
-    return pd.DataFrame(
-        {
-            "measure": measure,
-            "axis": axis,
-            "step": np.asarray(steps, dtype=np.int64),
-            "value": np.asarray(values, dtype=np.float64),
-        }
-    )
-
-
-def _trial_rows(condition: str, trial: TrialData) -> pd.DataFrame:
-    """One trial's rows of the table."""
+def _parts(trial: TrialData) -> list[Part]:
+    """One trial's rows of the table, as (measure, axis, steps, values) columns."""
     counted = {"steps": ("steps", "mean")}
     if "overtakes" in trial.evals:  # a table built by hand may lack it
         counted["overtakes"] = ("overtakes", "mean")
@@ -60,8 +46,8 @@ def _trial_rows(condition: str, trial: TrialData) -> pd.DataFrame:
         present=("present", "first"),
         **counted,
     )  # (E,) per evaluation
-    alone = ~_full(means["present"], trial)
-    parts = []
+    alone = ~collisions.everyone(means["present"], trial)
+    parts: list[Part] = []
     for measure, column, solo in (
         (TEST_STEPS, "steps", False),
         (ALONE_STEPS, "steps", True),
@@ -72,33 +58,47 @@ def _trial_rows(condition: str, trial: TrialData) -> pd.DataFrame:
         curve = means[alone == solo]
         for axis in CURVE_AXES:
             steps = curve.index if axis == "eval" else curve[axis]
-            parts.append(_rows(measure, axis, steps, curve[column]))
+            parts.append((measure, axis, steps, curve[column]))
     windows = collisions.per_window(trial)
     for measure in (WALL, CONTACTS):
-        parts.append(_rows(measure, WINDOW_AXIS, windows["multi_step"], windows[measure]))
+        parts.append((measure, WINDOW_AXIS, windows["multi_step"], windows[measure]))
     full = means.loc[~alone, "steps"]
     last = [int(trial.evals["env_step"].max())]
-    parts.append(_rows(FINAL, "env_step", last, [full.iloc[-settings().final_evals :].mean()]))
-    parts.append(_rows(AREA, "env_step", last, [full.mean()]))
-    rows = pd.concat(parts, ignore_index=True)
-    rows.insert(0, "seed", trial.seed)
-    rows.insert(0, "condition", condition)
-    return rows
+    parts.append((FINAL, "env_step", last, [full.iloc[-settings().final_evals :].mean()]))
+    parts.append((AREA, "env_step", last, [full.mean()]))
+    return parts
+
+
+def _table(cond: Condition) -> pd.DataFrame:
+    """The condition's table from its trials' parts, built at once (one frame, not one per
+    part: a report of 40 trials builds it in a fraction of a second)."""
+    columns: dict[str, list[np.ndarray]] = {c: [] for c in COLUMNS}
+    for trial in cond.trials:
+        for measure, axis, steps, values in _parts(trial):
+            step = np.asarray(steps, dtype=np.int64)
+            n = len(step)
+            columns["condition"].append(np.full(n, cond.name, dtype=object))
+            columns["seed"].append(np.full(n, trial.seed, dtype=np.int64))
+            columns["measure"].append(np.full(n, measure, dtype=object))
+            columns["axis"].append(np.full(n, axis, dtype=object))
+            columns["step"].append(step)
+            columns["value"].append(np.asarray(values, dtype=np.float64))
+    return pd.DataFrame({c: np.concatenate(v) if v else [] for c, v in columns.items()})
 
 
 def of(cond: Condition) -> pd.DataFrame:
     """The condition's rows of the table, computed once per condition."""
     if cond.measures is None:
-        cond.measures = pd.concat(
-            [_trial_rows(cond.name, t) for t in cond.trials], ignore_index=True
-        )
+        cond.measures = _table(cond)
     return cond.measures
 
 
 def _select(cond: Condition, seed: int, measure: str, axis: str) -> pd.DataFrame:
-    rows = of(cond)
-    mask = (rows["seed"] == seed) & (rows["measure"] == measure) & (rows["axis"] == axis)
-    return rows[mask]
+    """One trial's rows of one measure on one axis, in the table's order."""
+    if cond.index is None:
+        cond.index = of(cond).groupby(["seed", "measure", "axis"], sort=False).indices
+    rows = cond.index.get((seed, measure, axis), np.empty(0, dtype=np.int64))
+    return of(cond).iloc[rows]
 
 
 def curve(cond: Condition, trial: TrialData, measure: str) -> pd.DataFrame:
