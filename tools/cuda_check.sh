@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The CUDA path in one short run, for a session lent a GPU (the device tool's `run`).
+# The CUDA path in one short run, on a machine lent with a GPU (the device tool's `run`).
 # Its image has torch with CUDA but not pybullet, Hydra, rerun or PettingZoo: fetch their
 # wheels here first (README of the device tool), e.g.
 #   echo /.whl/ >> .git/info/exclude

@@ -1,4 +1,5 @@
-"""Time one DQN update with the convolutions computed other ways (issue 13's floor ratio).
+"""Time one DQN update with the convolutions computed other ways (the bench's `floor_ratio`:
+how far a trial is from its updates at the matmul peak).
 
 The trial's update runs oneDNN's direct convolutions in channels-last memory. The ways left
 to make it faster all change the floating-point result, so before any of them could earn a

@@ -157,12 +157,14 @@ def _incomplete_tables(
         lacking = [c for c in columns if c not in table]
         if lacking:
             return f"{name} lacks {', '.join(lacking)}"
-        blank = [c for c in columns if table[c].isna().any()]
+        empty = table[list(columns)].isna().any()  # (columns,) bool
+        blank = [c for c in columns if empty[c]]
         # a row cut mid-line: numbers blank where every other row has one (a text column
         # such as ended_by is blank where nothing happened)
         numbers = table.select_dtypes("number")
         rest = numbers.iloc[:-1].notna().all() if len(table) > 1 else numbers.notna().all()
-        blank += [c for c in numbers if rest[c] and pd.isna(numbers[c].iloc[-1])]
+        last = numbers.iloc[-1].isna()
+        blank += [c for c in numbers if rest[c] and last[c]]
         if blank:
             return f"{name} has blank {', '.join(map(str, blank))} (cut short?)"
     total = meta.get("steps_total")

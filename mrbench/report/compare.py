@@ -105,12 +105,14 @@ def stage_values(trial: TrialData) -> dict[str, float]:
     if values is None:
         values = {}
         ended = trial.evals["ended_by"].fillna("").astype(str)
+        robots = list(trial.config["robots"]["agents"])
+        by = {robot: ended_by(trial.evals, robot) for robot in robots}  # (runs,) bool each
         for stage, ev in trial.evals.groupby("stage", sort=False):
             present = sorted({a for p in ev["present"].astype(str) for a in p.split(",")})
             values[f"stage {stage}: mean test-run steps"] = float(ev["steps"].mean())
             kinds = ("wall", "robot") if len(present) > 1 else ("wall",)
             for robot, kind in itertools.product(present, kinds):
-                hit = ended_by(ev, robot) & (ev["end"] == kind)
+                hit = by[robot][ev.index] & (ev["end"] == kind)
                 values[f"stage {stage}: {robot} ended by {kind} %"] = float(100 * hit.mean())
             values[f"stage {stage}: lasted %"] = float(100 * (ended[ev.index] == "").mean())
         trial.__dict__["_stage_values"] = values
