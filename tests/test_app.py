@@ -40,17 +40,16 @@ def test_every_experiment_composes_for_each_of_its_jobs(experiment: str) -> None
         "confirm_curriculum": (10, {"slow_first"}, "confirm"),
         "selfcheck": (4, paper, "paper_world"),  # the first steps of the paper's trials
     }.get(experiment, (4, paper, experiment))
-    # each condition's first and last seed composed (the checks run on each), the jobs
-    # between differ from them in the seed alone
-    by_condition: dict[tuple[str, ...], list[list[str]]] = {}
+    # each condition composed at its first seed (the checks run on it): its other jobs
+    # differ from it in the seed alone (the plan's seeds: test_config.py)
+    by_condition: dict[tuple[str, ...], list[str]] = {}
     for job in jobs:
-        by_condition.setdefault(tuple(o for o in job if not o.startswith("seed=")), []).append(job)
+        by_condition.setdefault(tuple(o for o in job if not o.startswith("seed=")), job)
     conditions, folders = set(), set()
-    for same in by_condition.values():
-        for job in {id(j): j for j in (same[0], same[-1])}.values():
-            cfg = compose(job)
-            folders.add(cfg.run.experiment)
-            conditions.add(cfg.curriculum.name)
+    for job in by_condition.values():
+        cfg = compose(job)
+        folders.add(cfg.run.experiment)
+        conditions.add(cfg.curriculum.name)
     assert (len(jobs), conditions, folders) == (expected[0], expected[1], {expected[2]})
 
 

@@ -141,6 +141,15 @@ def _difference(x: np.ndarray, y: np.ndarray, level: float) -> confirm.Interval:
     return confirm.Interval(float(x.mean() - y.mean()), float(low), float(high), np.nan, 0)
 
 
+def _side(values: np.ndarray) -> confirm.Interval:
+    """One side's mean and interval, as the plan's `interval` gives them without the edges'
+    Monte-Carlo error (five more bootstraps that compare does not print)."""
+    if len(values) < 2:
+        return confirm.interval(values)
+    low, high = confirm._edges(values, confirm.plan().bootstrap_seed)
+    return confirm.Interval(float(values.mean()), low, high, np.nan, len(values))
+
+
 def welch(x: np.ndarray, y: np.ndarray, level: float) -> tuple[float, float]:
     """The `level` t interval of mean(x) − mean(y) with each side's spread taken as the
     larger of the two: two seeds that happen to lie close together cannot make it narrow,
@@ -203,8 +212,8 @@ def compare_condition(name: str, mine: Condition, ref: Condition) -> tuple[list[
             Row(
                 name,
                 measure,
-                confirm.interval(x),
-                confirm.interval(y),
+                _side(x),
+                _side(y),
                 diff,
                 p,
                 margin,
