@@ -51,7 +51,7 @@ class Condition:
     trials: list[TrialData]
     # its rows of the report's table of measures (measures.of), computed once
     measures: pd.DataFrame | None = field(default=None, repr=False, compare=False)
-    # its rows' positions by (seed, measure, axis) (measures._select), computed once
+    # those rows' positions by (seed, measure, axis), computed with them (measures.of)
     index: dict | None = field(default=None, repr=False, compare=False)
 
     @property

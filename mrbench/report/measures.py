@@ -70,8 +70,8 @@ def _parts(trial: TrialData) -> list[Part]:
 
 
 def _table(cond: Condition) -> pd.DataFrame:
-    """The condition's table from its trials' parts, built at once (one frame, not one per
-    part: a report of 40 trials builds it in a fraction of a second)."""
+    """The condition's table from its trials' parts, built as one frame: a frame per part
+    took most of the table's time."""
     columns: dict[str, list[np.ndarray]] = {c: [] for c in COLUMNS}
     for trial in cond.trials:
         for measure, axis, steps, values in _parts(trial):
@@ -87,18 +87,18 @@ def _table(cond: Condition) -> pd.DataFrame:
 
 
 def of(cond: Condition) -> pd.DataFrame:
-    """The condition's rows of the table, computed once per condition."""
+    """The condition's rows of the table, and their positions by (seed, measure, axis),
+    computed once per condition."""
     if cond.measures is None:
         cond.measures = _table(cond)
+        cond.index = cond.measures.groupby(["seed", "measure", "axis"], sort=False).indices
     return cond.measures
 
 
 def _select(cond: Condition, seed: int, measure: str, axis: str) -> pd.DataFrame:
     """One trial's rows of one measure on one axis, in the table's order."""
-    if cond.index is None:
-        cond.index = of(cond).groupby(["seed", "measure", "axis"], sort=False).indices
-    rows = cond.index.get((seed, measure, axis), np.empty(0, dtype=np.int64))
-    return of(cond).iloc[rows]
+    table = of(cond)
+    return table.iloc[cond.index.get((seed, measure, axis), np.empty(0, dtype=np.int64))]
 
 
 def curve(cond: Condition, trial: TrialData, measure: str) -> pd.DataFrame:
