@@ -6,7 +6,7 @@ import copy
 from typing import Any
 
 import pytest
-from omegaconf import OmegaConf
+from omegaconf import DictConfig, OmegaConf
 
 from mrbench import config
 from mrbench.config import ConfigError, compose, group_options
@@ -127,6 +127,32 @@ def test_the_job_part_of_a_hydra_compose_is_what_compose_makes() -> None:
     kept = compose(overrides)
     assert "hydra" not in kept and OmegaConf.to_yaml(kept) == OmegaConf.to_yaml(fresh)
     assert OmegaConf.is_struct(kept) and OmegaConf.is_struct(fresh)
+
+
+def test_a_sweeps_next_seed_is_the_config_hydra_composes_for_it(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """compose copies a kept config for another `seed=N`: it must be Hydra's config of that
+    seed, and only where the other overrides are the same. Fails if the seed is not set,
+    if a job of another condition is copied, or if a bad seed gets through."""
+    jobs = [["seed=3", "curriculum=slow_first", "agent.gamma=0.9"]]
+    jobs += [["seed=4", *jobs[0][1:]], ["seed=4", "curriculum=none", "agent.gamma=0.9"]]
+    for job in jobs:
+        config._KEPT.pop(tuple(job), None)
+    compose(jobs[0])
+    composed = config._compose
+    calls: list[tuple[str, ...]] = []
+
+    def counted(key: tuple[str, ...], hydra: bool) -> DictConfig:
+        calls.append(key)
+        return composed(key, hydra=hydra)
+
+    monkeypatch.setattr(config, "_compose", counted)
+    for job in jobs[1:]:
+        assert OmegaConf.to_yaml(compose(job)) == OmegaConf.to_yaml(composed(tuple(job), False))
+    assert calls == [tuple(jobs[2])]  # the next seed of the same job is not composed again
+    with pytest.raises(ConfigError, match=r"seed=\d+ is not allowed: an integer in \[0, 2\*\*63\)"):
+        compose([f"seed={2**63}", *jobs[0][1:]])
 
 
 def test_the_budget_experiment_lands_beside_the_papers_world_as_a_variant() -> None:

@@ -546,3 +546,27 @@
   new: '    return within / between'
   tests:
   - tests/test_report.py::test_the_evaluation_noise_share_is_a_share
+- name: a config copied for another seed keeps the seed it was composed with
+  path: mrbench/config/__init__.py
+  old: '            found.seed = int(key[i].partition("=")[2])'
+  new: '            pass'
+  tests:
+  - tests/test_config.py::test_a_sweeps_next_seed_is_the_config_hydra_composes_for_it
+- name: a config is copied for another seed whatever its other overrides
+  path: mrbench/config/__init__.py
+  old: '        if rest and SEED.fullmatch(other[i]):'
+  new: '        if SEED.fullmatch(other[i]):'
+  tests:
+  - tests/test_config.py::test_a_sweeps_next_seed_is_the_config_hydra_composes_for_it
+- name: a config copied for another seed skips the seed's range
+  path: mrbench/config/__init__.py
+  old: '            check_seed(found.seed)  # the rest was checked with the config it came from'
+  new: '            pass'
+  tests:
+  - tests/test_config.py::test_a_sweeps_next_seed_is_the_config_hydra_composes_for_it
+- name: the exact check skips a table whose cells differ
+  path: mrbench/report/compare.py
+  old: '        if a.equals(b):  # NaN equal to NaN; on another dtype, cell by cell below'
+  new: '        if True:'
+  tests:
+  - tests/test_compare.py::test_the_row_by_row_check_says_why_or_where

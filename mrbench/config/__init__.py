@@ -19,7 +19,7 @@ from hydra.errors import HydraException
 from omegaconf import DictConfig, OmegaConf, open_dict
 from omegaconf.errors import OmegaConfBaseException
 
-from mrbench.config.checks import first_line, validate
+from mrbench.config.checks import check_seed, first_line, validate
 from mrbench.config.schema import CAMERA_BACKENDS, PREDATES, SCHEMAS, TestCfg
 from mrbench.errors import ConfigError
 
@@ -106,7 +106,8 @@ def compose(overrides: list[str] | None = None, hydra: bool = False) -> DictConf
     each process keeps its last `COMPOSED` results without Hydra's node and hands out
     copies (≈ 5 ms); `conf/` is package data and does not change while a process runs.
     Hydra's node holds the working directory, so those are composed each time; their job
-    part (the config without that node, as Hydra's compose API makes it) is kept.
+    part (the config without that node, as Hydra's compose API makes it) is kept. A sweep's
+    jobs differ in `seed=N` alone: one kept for another seed is copied with this seed set.
     """
     key = tuple(overrides or [])
     if hydra:
@@ -116,7 +117,9 @@ def compose(overrides: list[str] | None = None, hydra: bool = False) -> DictConf
             del job["hydra"]  # what Hydra's compose API returns without its node
         _keep(key, job)  # `mrbench run` checks the job right after reading Hydra's mode
         return cfg
-    return copy.deepcopy(_KEPT[key] if key in _KEPT else _keep(key, _compose(key, hydra=False)))
+    if key not in _KEPT:
+        _keep(key, _reseeded(key) or _compose(key, hydra=False))
+    return copy.deepcopy(_KEPT[key])
 
 
 COMPOSED: Final[int] = 128  # configs a process keeps composed
@@ -130,6 +133,29 @@ def _keep(key: tuple[str, ...], cfg: DictConfig) -> DictConfig:
     while len(_KEPT) > COMPOSED:
         del _KEPT[next(iter(_KEPT))]
     return cfg
+
+
+SEED: Final = re.compile(r"seed=(0|[1-9][0-9]*)")  # a plain `seed=N`, as Hydra reads an int
+
+
+def _reseeded(key: tuple[str, ...]) -> DictConfig | None:
+    """The config of overrides `key` from a kept one whose overrides differ only in the value
+    of `key`'s one `seed=N`, at the same place: what Hydra composes, as that override sets
+    the top-level `seed` and nothing else (an interpolation of it reads the new value).
+    None where none is kept (a copy, ≈ 10 ms, instead of ≈ 0.3 s for Hydra's compose and
+    the checks)."""
+    at = [i for i, item in enumerate(key) if item.lstrip("+~").partition("=")[0] == "seed"]
+    if len(at) != 1 or not SEED.fullmatch(key[at[0]]):
+        return None
+    i = at[0]
+    for other, cfg in reversed(_KEPT.items()):
+        rest = len(other) == len(key) and other[:i] == key[:i] and other[i + 1 :] == key[i + 1 :]
+        if rest and SEED.fullmatch(other[i]):
+            found = copy.deepcopy(cfg)
+            found.seed = int(key[i].partition("=")[2])
+            check_seed(found.seed)  # the rest was checked with the config it came from
+            return found
+    return None
 
 
 def _compose(overrides: tuple[str, ...], hydra: bool) -> DictConfig:

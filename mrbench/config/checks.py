@@ -34,6 +34,16 @@ def first_line(err: BaseException | None) -> str:
     return ": ".join(lines)
 
 
+def check_seed(seed: Any) -> None:
+    """The one key a sweep's jobs differ in (`compose` copies a config for another seed)."""
+    require(
+        isinstance(seed, int) and not isinstance(seed, bool) and 0 <= seed < SEED_LIMIT,
+        "seed",
+        seed,
+        "an integer in [0, 2**63)",
+    )
+
+
 def validate(cfg: DictConfig) -> DictConfig:
     """Type-check each section against its schema and its rules, then the keys that
     depend on others; return cfg."""
@@ -45,13 +55,7 @@ def validate(cfg: DictConfig) -> DictConfig:
         )
     if "seed" not in cfg:
         raise ConfigError("seed: missing (deleted with ~seed?); an integer in [0, 2**63)")
-    seed = cfg.seed
-    require(
-        isinstance(seed, int) and not isinstance(seed, bool) and 0 <= seed < SEED_LIMIT,
-        "seed",
-        seed,
-        "an integer in [0, 2**63)",
-    )
+    check_seed(cfg.seed)
     for name, schema in SCHEMAS.items():
         if name not in cfg:
             if name != "run":  # the run settings are not part of a stored trial's config

@@ -197,7 +197,7 @@ def compare_condition(name: str, mine: Condition, ref: Condition) -> tuple[list[
     rows, constant = [], []
     for measure, of in compared(mine, ref).items():
         x = np.array([of(mine, t) for t in mine.trials], dtype=np.float64)
-        y = np.array([of(ref, t) for t in ref.trials], dtype=np.float64)
+        y = x if ref is mine else np.array([of(ref, t) for t in ref.trials], dtype=np.float64)
         x, y = x[~np.isnan(x)], y[~np.isnan(y)]
         if len(y) == 0 or len(x) == 0:
             continue
@@ -265,6 +265,8 @@ def exact(mine: TrialData, ref: TrialData) -> str:
         columns = [c for c in b.columns if c in a.columns]
         n = min(len(a), len(b))
         a, b = a.loc[: n - 1, columns], b.loc[: n - 1, columns]
+        if a.equals(b):  # NaN equal to NaN; on another dtype, cell by cell below
+            continue
         same = (a == b) | (a.isna() & b.isna())  # (rows, columns) bool
         if not same.to_numpy().all():
             i, j = np.argwhere(~same.to_numpy())[0]
@@ -400,7 +402,9 @@ def compare(
 ) -> Comparison:
     """MINE against REF, condition by condition, on the environment steps both cover
     (`steps`, if given: trials short of it are left out)."""
-    mine, ref = _experiment(mine_path, "MINE"), _experiment(ref_path, "REF")
+    mine = _experiment(mine_path, "MINE")
+    same = mine_path.resolve() == ref_path.resolve()  # a store against itself: read once
+    ref = mine if same else _experiment(ref_path, "REF")
     return compare_experiments(mine, ref, explicit, steps, (str(mine_path), str(ref_path)))
 
 
@@ -443,7 +447,8 @@ def compare_experiments(
             note = _coverage_note(side, cond, upto_steps)
             if note:
                 notes.append(note)
-        ca, cb = _cut(a, upto_steps), _cut(b, upto_steps)
+        ca = _cut(a, upto_steps)
+        cb = ca if b is a else _cut(b, upto_steps)
         if not ca.trials or not cb.trials:
             raise CompareError(
                 f"condition {r}: no trial of {'MINE' if not ca.trials else 'REF'} reaches "
@@ -461,22 +466,29 @@ def compare_experiments(
             )
         by_seed = {t.seed: t for t in b.trials}
         exacts += [(t.name, exact(t, by_seed[t.seed])) for t in a.trials if t.seed in by_seed]
-    verdicts = []
-    for side, exp in (("MINE", mine), ("REF", ref)):
-        running = [t for t in exp.trials if _partial(t)]
-        if running:
-            notes.append(
-                f"the plan's tests are read on complete stores only: {side} has "
-                f"{len(running)} trials still running or stopped"
-            )
-            continue
-        analysis = confirm.analyse(exp, confirmatory=False)
-        if analysis is not None:
-            verdicts.append(confirm.claim_verdicts(analysis))
-    claims = (
-        [(k, verdicts[0][k], verdicts[1][k]) for k in verdicts[0]] if len(verdicts) == 2 else []
-    )
-    return Comparison(mine, ref, pairs, rows, warnings, notes, exacts, claims)
+    running = {side: sum(map(_partial, exp.trials)) for side, exp in (("MINE", mine), ("REF", ref))}
+    notes += [
+        f"the plan's tests are read on complete stores only: {side} has {n} trials still "
+        "running or stopped"
+        for side, n in running.items()
+        if n
+    ]
+    return Comparison(mine, ref, pairs, rows, warnings, notes, exacts, _claims(mine, ref, running))
+
+
+def _claims(
+    mine: Experiment, ref: Experiment, running: dict[str, int]
+) -> list[tuple[str, str, str]]:
+    """The plan's verdicts on each side, (test, MINE's, REF's); none where a side is still
+    running or the plan's tests do not apply (a store against itself is analysed once)."""
+    if any(running.values()):
+        return []
+    analyses = [confirm.analyse(mine, confirmatory=False)]
+    analyses.append(analyses[0] if ref is mine else confirm.analyse(ref, confirmatory=False))
+    if any(a is None for a in analyses):
+        return []
+    mv, rv = (confirm.claim_verdicts(a) for a in analyses)
+    return [(k, mv[k], rv[k]) for k in mv]
 
 
 def _fmt(x: float) -> str:

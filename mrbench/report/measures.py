@@ -95,10 +95,12 @@ def of(cond: Condition) -> pd.DataFrame:
     return cond.measures
 
 
-def _select(cond: Condition, seed: int, measure: str, axis: str) -> pd.DataFrame:
-    """One trial's rows of one measure on one axis, in the table's order."""
+def _select(cond: Condition, seed: int, measure: str, axis: str) -> tuple[np.ndarray, np.ndarray]:
+    """One trial's rows of one measure on one axis, in the table's order: their steps
+    (R,) int64 and values (R,) float64 (arrays: a frame's rows took most of the time)."""
     table = of(cond)
-    return table.iloc[cond.index.get((seed, measure, axis), np.empty(0, dtype=np.int64))]
+    rows = cond.index.get((seed, measure, axis), np.empty(0, dtype=np.int64))
+    return table["step"].to_numpy()[rows], table["value"].to_numpy()[rows]
 
 
 def curve(cond: Condition, trial: TrialData, measure: str) -> pd.DataFrame:
@@ -107,24 +109,24 @@ def curve(cond: Condition, trial: TrialData, measure: str) -> pd.DataFrame:
     parts = {axis: _select(cond, trial.seed, measure, axis) for axis in CURVE_AXES}
     return pd.DataFrame(
         {
-            "env_step": parts["env_step"]["step"].to_numpy(),
-            "multi_step": parts["multi_step"]["step"].to_numpy(),
-            "value": parts["eval"]["value"].to_numpy(),
+            "env_step": parts["env_step"][0],
+            "multi_step": parts["multi_step"][0],
+            "value": parts["eval"][1],
         },
-        index=pd.Index(parts["eval"]["step"].to_numpy(), name="eval"),
+        index=pd.Index(parts["eval"][0], name="eval"),
     )
 
 
 def windows(cond: Condition, trial: TrialData, measure: str) -> pd.Series:
     """One trial's count of `measure` (WALL, CONTACTS) per three-robot window, indexed by
     the window's three-robot step."""
-    rows = _select(cond, trial.seed, measure, WINDOW_AXIS)
-    return pd.Series(rows["value"].to_numpy(), index=pd.Index(rows["step"].to_numpy()))
+    steps, values = _select(cond, trial.seed, measure, WINDOW_AXIS)
+    return pd.Series(values, index=pd.Index(steps))
 
 
 def own(cond: Condition, trial: TrialData, measure: str) -> float:
     """A trial's own measure (FINAL, AREA)."""
-    return float(_select(cond, trial.seed, measure, "env_step")["value"].iloc[0])
+    return float(_select(cond, trial.seed, measure, "env_step")[1][0])
 
 
 def per_trial(cond: Condition, measure: str) -> np.ndarray:
@@ -192,7 +194,7 @@ def steps_to_target(cond: Condition) -> dict[str, float]:
 def by_third(cond: Condition, trial: TrialData, measure: str) -> np.ndarray:
     """The mean per window of `measure` (WALL, CONTACTS) in each third of three-robot
     training. (3,)."""
-    rows = windows(cond, trial, measure).to_numpy(dtype=np.float64)
+    rows = _select(cond, trial.seed, measure, WINDOW_AXIS)[1]
     return np.array([part.mean() for part in np.array_split(rows, len(collisions.PHASES))])
 
 
