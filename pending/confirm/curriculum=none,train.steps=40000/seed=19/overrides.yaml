@@ -1,0 +1,5 @@
+- seed=19
+- curriculum=none
+- train.steps=40000
+- +experiment=confirm_none
+- run.dir=/work/runs-confirm
