@@ -40,16 +40,13 @@ def test_every_experiment_composes_for_each_of_its_jobs(experiment: str) -> None
         "confirm_curriculum": (10, {"slow_first"}, "confirm"),
         "selfcheck": (4, paper, "paper_world"),  # the first steps of the paper's trials
     }.get(experiment, (4, paper, experiment))
-    # each condition composed at its first seed (the checks run on it): its other jobs
-    # differ from it in the seed alone (the plan's seeds: test_config.py)
-    by_condition: dict[tuple[str, ...], list[str]] = {}
-    for job in jobs:
-        by_condition.setdefault(tuple(o for o in job if not o.startswith("seed=")), job)
+    # every job (a condition's later seeds are copies of its first: test_config.py)
     conditions, folders = set(), set()
-    for job in by_condition.values():
+    for job in jobs:
         cfg = compose(job)
         folders.add(cfg.run.experiment)
         conditions.add(cfg.curriculum.name)
+        assert [o for o in job if o.startswith("seed=")] == [f"seed={cfg.seed}"]
     assert (len(jobs), conditions, folders) == (expected[0], expected[1], {expected[2]})
 
 
