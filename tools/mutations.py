@@ -80,12 +80,14 @@ CONTROL = Mutation(
 
 
 def run_one(m: Mutation, python: str) -> dict[str, object]:
-    """Apply `m` to a copy of mrbench/ and tests/, run its tests there, restore nothing
-    (the copy goes); caught when the tests fail."""
+    """Apply `m` to a copy of mrbench/ and tests/ (results/ linked in), run its tests
+    there, restore nothing (the copy goes); caught when the tests fail."""
     with tempfile.TemporaryDirectory(prefix="mrbench-mutant-") as tmp:
         for part in ("mrbench", "tests", "pyproject.toml"):
             src = ROOT / part
             (shutil.copytree if src.is_dir() else shutil.copy)(src, Path(tmp) / part)
+        if (ROOT / "results").is_dir():  # the archive the report's tests read, never write
+            (Path(tmp) / "results").symlink_to(ROOT / "results")
         target = Path(tmp) / m.path
         text = target.read_text()
         if text.count(m.old) != 1:

@@ -1,0 +1,4 @@
+- seed=19
+- curriculum=slow_first
+- +experiment=confirm_curriculum
+- run.dir=/work/runs-confirm
