@@ -57,6 +57,8 @@ def test_the_confirmatory_report_compares_its_seeds_with_its_worlds_exploratory_
     )
     monkeypatch.setattr(confirm, "complete", lambda exp: (20, 20))  # as if all were in
     report(found["confirm"], tmp_path / "out" / "confirm", others=found)
+    summary_md = (tmp_path / "out" / "confirm" / "summary.md").read_text()
+    assert "**The confirmatory verdicts are in plan_tests.md**" in summary_md  # not its own
     text = (tmp_path / "out" / "confirm" / "against_exploratory.md").read_text()
     assert "# `confirm`, the confirmatory seeds, against the exploratory seeds" in text
     assert "`confirm` against `paper_world`" not in text  # compare's own title is replaced

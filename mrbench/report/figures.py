@@ -112,6 +112,9 @@ def fig6_table(cond: Condition) -> pd.DataFrame:
     return table
 
 
+TITLE_CHARS: Final = 76  # Fig. 6's title on one line, at its width; a longer one breaks
+
+
 def fig6(exp: Experiment, cond: Condition, out: Path) -> pd.DataFrame:
     """Fig. 6: wall collisions and robot–robot contacts per training window, mean over
     seeds, one unit: a contact between two robots is one event (collisions.py)."""
@@ -129,10 +132,11 @@ def fig6(exp: Experiment, cond: Condition, out: Path) -> pd.DataFrame:
         ax.fill_between(
             table.index, table[f"{kind}_low"], table[f"{kind}_high"], color=colour, alpha=0.25
         )
+    what, of = f"{exp.name}: Fig. 6, {label(cond)},", f"mean of {_seeds(seeds)} (95 % band)"
     ax.set(
         xlabel="training steps (three robots)",
         ylabel=f"events per {window} steps (a contact counts once)",
-        title=f"{exp.name}: Fig. 6, {label(cond)}, mean of {_seeds(seeds)} (95 % band)",
+        title=f"{what}{' ' if len(what + of) < TITLE_CHARS else chr(10)}{of}",
     )
     ax.legend()
     ax.grid(alpha=0.3)

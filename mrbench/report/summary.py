@@ -256,6 +256,16 @@ def write(
         )
     lines += ["", "## Verdicts", ""]
     lines += ["Each verdict tests the paper's own words by the criterion printed beside it.", ""]
+    if exp.name == (plan := confirm.plan()).experiment:
+        lines += [
+            "**The confirmatory verdicts are in plan_tests.md**: the plan's tests, on the "
+            "steps it fixed before its trials ran. The verdicts below are the report's own "
+            "criteria, read as in every experiment on all the steps each trial ran (here the "
+            f"no-curriculum trials' {plan.budget_steps:,} against the curriculum's "
+            f"{plan.paper_steps:,} three-robot steps): exploratory, and where they differ "
+            "from the plan's, the plan's stand.",
+            "",
+        ]
     for verdict in verdicts.verdicts(exp, overtakes):
         lines.append(f"- {verdict.claim}: **{verdict.word}**: {verdict.numbers}")
         lines.append(f"  - the paper: {verdict.paper}")
