@@ -133,10 +133,11 @@ def fig6(exp: Experiment, cond: Condition, out: Path) -> pd.DataFrame:
             table.index, table[f"{kind}_low"], table[f"{kind}_high"], color=colour, alpha=0.25
         )
     what, of = f"{exp.name}: Fig. 6, {label(cond)},", f"mean of {_seeds(seeds)} (95 % band)"
+    between = " " if len(what + of) < TITLE_CHARS else "\n"
     ax.set(
         xlabel="training steps (three robots)",
         ylabel=f"events per {window} steps (a contact counts once)",
-        title=f"{what}{' ' if len(what + of) < TITLE_CHARS else chr(10)}{of}",
+        title=what + between + of,
     )
     ax.legend()
     ax.grid(alpha=0.3)
