@@ -548,7 +548,7 @@
   - tests/test_report.py::test_the_evaluation_noise_share_is_a_share
 - name: a config copied for another seed keeps the seed it was composed with
   path: mrbench/config/__init__.py
-  old: '            found.seed = int(key[i].partition("=")[2])'
+  old: '            found.seed = int(given.group(1))'
   new: '            pass'
   tests:
   - tests/test_config.py::test_a_sweeps_next_seed_is_the_config_hydra_composes_for_it

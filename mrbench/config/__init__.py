@@ -145,14 +145,15 @@ def _reseeded(key: tuple[str, ...]) -> DictConfig | None:
     None where none is kept (a copy, ≈ 10 ms, instead of ≈ 0.3 s for Hydra's compose and
     the checks)."""
     at = [i for i, item in enumerate(key) if item.lstrip("+~").partition("=")[0] == "seed"]
-    if len(at) != 1 or not SEED.fullmatch(key[at[0]]):
+    given = SEED.fullmatch(key[at[0]]) if len(at) == 1 else None
+    if given is None:
         return None
     i = at[0]
     for other, cfg in reversed(_KEPT.items()):
         rest = len(other) == len(key) and other[:i] == key[:i] and other[i + 1 :] == key[i + 1 :]
         if rest and SEED.fullmatch(other[i]):
             found = copy.deepcopy(cfg)
-            found.seed = int(key[i].partition("=")[2])
+            found.seed = int(given.group(1))
             check_seed(found.seed)  # the rest was checked with the config it came from
             return found
     return None
