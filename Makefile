@@ -17,8 +17,10 @@ $(STAMP): pyproject.toml
 
 setup: $(STAMP)  ## make .venv and install mrbench with its dev tools (quick when nothing changed)
 
+# The tests start many Python processes: each compiles mrbench's modules afresh where
+# the environment forbids bytecode caches (PYTHONDONTWRITEBYTECODE), so the tests allow them.
 test: setup  ## run the default tests (no `slow`), one pytest-xdist worker per core
-	$(BIN)/pytest -q -n auto
+	PYTHONDONTWRITEBYTECODE= $(BIN)/pytest -q -n auto
 
 EXTRAS  := $(VENV)/.extras
 
@@ -27,7 +29,7 @@ $(EXTRAS): $(STAMP)
 	@touch $(EXTRAS)
 
 test-all: $(EXTRAS)  ## run every test, the `slow` ones included (installs the slurm and ray extras)
-	$(BIN)/pytest -q -m ''
+	PYTHONDONTWRITEBYTECODE= $(BIN)/pytest -q -m ''
 
 lint: setup  ## ruff check and format check
 	$(BIN)/ruff check mrbench tests

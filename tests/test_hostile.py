@@ -110,6 +110,7 @@ def test_a_cut_table_leaves_its_trial_out_by_name(
     _cut(folder / table, how)
     exp = load([runs])["tiny"]
     assert [why[:15] for trial, why in exp.excluded if trial == str(folder)] == ["unusable tables"]
+    assert "curriculum=none" in exp.conditions, exp.excluded  # the other seed stays pooled
     assert exp.conditions["curriculum=none"].seeds == [1]
 
 
