@@ -38,3 +38,13 @@ def test_the_readmes_results_are_quoted_from_a_committed_report() -> None:
     assert len(found) >= 7  # (a)'s and (b)'s intervals in both worlds, (c)'s P
     reports = set().union(*(quoted(p.read_text()) for p in ROOT.glob("reports/*/*.md")))
     assert not sorted(found - reports)
+
+
+def test_the_readmes_mutation_count_is_the_recorded_one() -> None:
+    """`make mutate` rewrites reports/dev/mutations.json; a README left at an older count
+    (or a count of caught that is not every mutation) fails."""
+    import json
+
+    recorded = json.loads((ROOT / "reports/dev/mutations.json").read_text())
+    said = re.findall(r"mutations\.json`: all (\d+) caught", (ROOT / "README.md").read_text())
+    assert said == [str(recorded["of"])] and recorded["caught"] == recorded["of"]
