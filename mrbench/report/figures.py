@@ -85,6 +85,15 @@ def save(fig: plt.Figure, out: Path, stem: str, svg: bool = True) -> list[Path]:
     return paths
 
 
+def band_line(
+    ax: plt.Axes, x: Any, table: pd.DataFrame, prefix: str, colour: str, alpha: float, **line: Any
+) -> None:
+    """The mean curve `<prefix>_mean` of a band table and its 95 % band (`_low`, `_high`)
+    over `x`, in one colour; `line` goes to the curve (its style as `fmt`, a label)."""
+    ax.plot(x, table[f"{prefix}_mean"], line.pop("fmt", "-"), color=colour, **line)
+    ax.fill_between(x, table[f"{prefix}_low"], table[f"{prefix}_high"], color=colour, alpha=alpha)
+
+
 def _band_frame(wide: pd.DataFrame, prefix: str) -> pd.DataFrame:
     mean, low, high = mean_band(wide.to_numpy().T)
     return pd.DataFrame(
@@ -128,10 +137,7 @@ def fig6(exp: Experiment, cond: Condition, out: Path) -> pd.DataFrame:
         ("wall", "tab:gray", "collisions with walls"),
         ("robot", "tab:purple", robot_label),
     ):
-        ax.plot(table.index, table[f"{kind}_mean"], color=colour, label=name)
-        ax.fill_between(
-            table.index, table[f"{kind}_low"], table[f"{kind}_high"], color=colour, alpha=0.25
-        )
+        band_line(ax, table.index, table, kind, colour, 0.25, label=name)
     what, of = f"{exp.name}: Fig. 6, {label(cond)},", f"mean of {_seeds(seeds)} (95 % band)"
     between = " " if len(what + of) < TITLE_CHARS else "\n"
     ax.set(
@@ -201,10 +207,7 @@ def fig9(exp: Experiment, out: Path) -> pd.DataFrame:
                 if part.empty or (robots != "all robots" and axis == "multi_step"):
                     continue
                 name = label(cond) + ("" if robots == "all robots" else f": {alone(cond)} alone")
-                ax.plot(part[axis], part["steps_mean"], style, color=colour, label=name)
-                ax.fill_between(
-                    part[axis], part["steps_low"], part["steps_high"], color=colour, alpha=0.2
-                )
+                band_line(ax, part[axis], part, "steps", colour, 0.2, fmt=style, label=name)
         ax.set(xlabel=xlabel)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
@@ -243,14 +246,7 @@ def overtakes(exp: Experiment, out: Path) -> pd.DataFrame:
         if band.empty:
             continue
         colour = colours(exp)[cond.name]
-        ax.plot(band["multi_step"], band["overtakes_mean"], color=colour, label=label(cond))
-        ax.fill_between(
-            band["multi_step"],
-            band["overtakes_low"],
-            band["overtakes_high"],
-            color=colour,
-            alpha=0.2,
-        )
+        band_line(ax, band["multi_step"], band, "overtakes", colour, 0.2, label=label(cond))
     ax.set(
         xlabel="training steps with all robots",
         ylabel="overtakes of the slow robot per test run",

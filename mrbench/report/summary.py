@@ -442,11 +442,7 @@ def _retest_section(exp: Experiment) -> list[str]:
     names = {c: cond.name for c, cond in papers.items() if cond is not None}
     if len(names) < 2:
         return lines
-    labels = {
-        retests.AS_RUN_READING: "as run (heading clockwise)",
-        retests.WAY_ROUND_READING: "heading the way round each trial's robots all drove at the "
-        "end of training (counterclockwise for `−−−`, as run otherwise)",
-    }
+    labels = _readings("counterclockwise for `−−−`, as run otherwise")
     for reading, scores in retests.readings(exp).items():
         without, with_c = (scores.get(names[c], {}) for c in settings().paper_conditions)
         if min(len(with_c), len(without)) < 2:
@@ -471,6 +467,16 @@ def _retest_section(exp: Experiment) -> list[str]:
     return lines
 
 
+def _readings(turned: str) -> dict[str, str]:
+    """The two readings of the final networks (retests.readings), as the sections name them;
+    `turned` says how the second heading was chosen."""
+    return {
+        retests.AS_RUN_READING: "as run (heading clockwise)",
+        retests.WAY_ROUND_READING: "heading the way round each trial's robots all drove at the "
+        f"end of training ({turned})",
+    }
+
+
 def _variants_section(exp: Experiment) -> list[str]:
     """The variants' final scores beside the paper's conditions on the same seeds."""
     table = variants.side_by_side(exp, measures.finals_by_seed(exp))
@@ -484,11 +490,7 @@ def _variants_section(exp: Experiment) -> list[str]:
         "",
         *variants.markdown(table),
     ]
-    labels = {
-        retests.AS_RUN_READING: "as run (heading clockwise)",
-        retests.WAY_ROUND_READING: "heading the way round each trial's robots all drove at "
-        "the end of training (chosen after the fact)",
-    }
+    labels = _readings("chosen after the fact")
     for reading, scores in retests.readings(exp).items():
         retested = variants.side_by_side(exp, scores)
         if not retested.empty:

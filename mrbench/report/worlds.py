@@ -118,19 +118,16 @@ def figure(exps: dict[str, Experiment], out: Path) -> pd.DataFrame:
             band = figures.eval_band(cond, "steps", solo=False)
             if band.empty or not exp.is_paper(cond):
                 continue  # the variants have their own figures
-            left.plot(
+            what = f"{name}: {figures.label(cond)} ({len(cond.trials)})"
+            figures.band_line(
+                left,
                 band["multi_step"],
-                band["steps_mean"],
-                style,
-                color=colour[cond.name],
-                label=f"{name}: {figures.label(cond)} ({len(cond.trials)})",
-            )
-            left.fill_between(
-                band["multi_step"],
-                band["steps_low"],
-                band["steps_high"],
-                color=colour[cond.name],
-                alpha=0.15,
+                band,
+                "steps",
+                colour[cond.name],
+                0.15,
+                fmt=style,
+                label=what,
             )
             tables.append(_tidy(band, name, figures.label(cond), "test-run steps", "steps"))
         without = exp.without_curriculum()
@@ -142,19 +139,9 @@ def figure(exps: dict[str, Experiment], out: Path) -> pd.DataFrame:
             ("wall", "tab:gray", "walls"),
             ("robot", "tab:purple", "robot contacts"),
         ):
-            right.plot(
-                fig6["multi_step"],
-                fig6[f"{kind}_mean"],
-                style,
-                color=shade,
-                label=f"{name}: {what} ({len(without.trials)})",
-            )
-            right.fill_between(
-                fig6["multi_step"],
-                fig6[f"{kind}_low"],
-                fig6[f"{kind}_high"],
-                color=shade,
-                alpha=0.15,
+            named = f"{name}: {what} ({len(without.trials)})"
+            figures.band_line(
+                right, fig6["multi_step"], fig6, kind, shade, 0.15, fmt=style, label=named
             )
             tables.append(_tidy(fig6, name, figures.label(without), what, kind))
     max_steps = max(int(e.trials[0].config["test"]["max_steps"]) for e in exps.values())
