@@ -284,6 +284,30 @@ def test_the_stage_tables_pool_each_seeds_stage_mean(store: Path) -> None:
     assert axis.loc[("curriculum=none", "env_step"), "(0, 1,000]"].startswith("85.0 [")
 
 
+def test_the_stage_table_credits_each_end_to_the_robots_that_made_it(tmp_path: Path) -> None:
+    """One seed's 8 test runs: the slow robot ends 2 at a wall, it and fast_1 one head-on;
+    the shares are of all 8, a head-on end counts for both, and `mrbench compare` reads the
+    same numbers (stage_values)."""
+    from mrbench.report import stages
+
+    folder = make_trial(tmp_path / "runs", "curriculum=none", 0, [0] * 4, [0] * 4, [100] * 4)
+    evals = pd.read_csv(folder / "eval.csv")
+    evals["ended_by"] = ["slow", "", "fast_1+slow", "", "slow", "", "", ""]
+    evals["end"] = ["wall", "max", "robot", "max", "wall", "max", "max", "max"]
+    evals.to_csv(folder / "eval.csv", index=False)
+    exp = load([tmp_path / "runs"])["exp"]
+    row = stages.test_run_table(exp).iloc[0]
+    assert (row["slow (wall) %"], row["slow (robot) %"]) == ("25.0", "12.5")
+    assert (row["fast_1 (wall) %"], row["fast_1 (robot) %"], row["fast_2 (robot) %"]) == (
+        "0.0",
+        "12.5",
+        "0.0",
+    )
+    assert row["lasted %"] == "62.5" and row["n"] == 1
+    values = stages.stage_values(exp.trials[0])
+    assert values["stage all: fast_1 ended by robot %"] == 12.5
+
+
 def test_collisions_count_against_each_robots_own_learning_steps(tmp_path: Path) -> None:
     from mrbench.report import stages
 

@@ -570,3 +570,9 @@
   new: '        if True:'
   tests:
   - tests/test_compare.py::test_the_row_by_row_check_says_why_or_where
+- name: the stage table drops the robot-ended test runs
+  path: mrbench/report/stages.py
+  old: '            kinds = ("wall", "robot") if len(present) > 1 else ("wall",)'
+  new: '            kinds = ("wall",)'
+  tests:
+  - tests/test_report.py::test_the_stage_table_credits_each_end_to_the_robots_that_made_it

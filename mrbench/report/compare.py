@@ -10,7 +10,6 @@ their tables are compared row by row as well (naming both commits where they dif
 from __future__ import annotations
 
 import dataclasses
-import itertools
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -23,7 +22,7 @@ from mrbench.report import confirm, measures
 from mrbench.report.aggregate import Condition, Experiment, ReportError, TrialData, load
 from mrbench.report.recount import last_traced
 from mrbench.report.settings import settings
-from mrbench.report.stages import ended_by
+from mrbench.report.stages import stage_values
 from mrbench.report.stats import detectable_difference
 from mrbench.store.runs import config_diff
 
@@ -94,29 +93,6 @@ MEASURES: Final[dict[str, Measure]] = {
     "(c) mean test-run steps over the three-robot evaluations": _own(measures.AREA),
     "(c) final score": _own(measures.FINAL),
 }
-
-
-def stage_values(trial: TrialData) -> dict[str, float]:
-    """The stage table's values for one trial (`report/stages.py`): per stage, the mean
-    test-run steps, the share of test runs each robot present ended by a wall or, with
-    another robot present, a robot, and the share that lasted to the end (computed once
-    per trial)."""
-    values = trial.__dict__.get("_stage_values")
-    if values is None:
-        values = {}
-        ended = trial.evals["ended_by"].fillna("").astype(str)
-        robots = list(trial.config["robots"]["agents"])
-        by = {robot: ended_by(trial.evals, robot) for robot in robots}  # (runs,) bool each
-        for stage, ev in trial.evals.groupby("stage", sort=False):
-            present = sorted({a for p in ev["present"].astype(str) for a in p.split(",")})
-            values[f"stage {stage}: mean test-run steps"] = float(ev["steps"].mean())
-            kinds = ("wall", "robot") if len(present) > 1 else ("wall",)
-            for robot, kind in itertools.product(present, kinds):
-                hit = by[robot][ev.index] & (ev["end"] == kind)
-                values[f"stage {stage}: {robot} ended by {kind} %"] = float(100 * hit.mean())
-            values[f"stage {stage}: lasted %"] = float(100 * (ended[ev.index] == "").mean())
-        trial.__dict__["_stage_values"] = values
-    return values
 
 
 def _stage_measures(cond: Condition) -> dict[str, Measure]:

@@ -95,9 +95,33 @@ def _stages(cond: Condition) -> list[str]:
     return list(dict.fromkeys(cond.trials[0].train["stage"]))
 
 
+def stage_values(trial: TrialData) -> dict[str, float]:
+    """One trial's test runs per stage, named `stage <name>: …`: the mean test-run steps,
+    the share of test runs each robot present ended by a wall or, with another robot
+    present, a robot, and the share that lasted to the end (computed once per trial; the
+    stage table and `mrbench compare` read them)."""
+    values = trial.__dict__.get("_stage_values")
+    if values is None:
+        values = {}
+        ended = _column(trial.evals, "ended_by", "").fillna("").astype(str)
+        robots = list(trial.config["robots"]["agents"])
+        by = {robot: ended_by(trial.evals, robot) for robot in robots}  # (runs,) bool each
+        for stage, ev in trial.evals.groupby("stage", sort=False):
+            present = sorted({a for p in ev["present"].astype(str) for a in p.split(",")})
+            values[f"stage {stage}: mean test-run steps"] = float(ev["steps"].mean())
+            kinds = ("wall", "robot") if len(present) > 1 else ("wall",)
+            for robot, kind in itertools.product(present, kinds):
+                hit = by[robot][ev.index] & (ev["end"] == kind)
+                values[f"stage {stage}: {robot} ended by {kind} %"] = float(100 * hit.mean())
+            values[f"stage {stage}: lasted %"] = float(100 * (ended[ev.index] == "").mean())
+        trial.__dict__["_stage_values"] = values
+    return values
+
+
 def test_run_table(exp: Experiment) -> pd.DataFrame:
     """Per condition and stage: the mean test-run steps and the share of test runs that
-    each robot ended (by hitting a wall or a robot) or that lasted to the end."""
+    each robot ended (by hitting a wall or a robot) or that lasted to the end, mean over
+    seeds of `stage_values` (0 % for a robot absent, or alone with nothing to hit)."""
     rows = []
     for cond in exp.conditions.values():
         agents = list(cond.trials[0].config["robots"]["agents"])
@@ -107,15 +131,13 @@ def test_run_table(exp: Experiment) -> pd.DataFrame:
                 ev = t.evals[t.evals["stage"] == stage]
                 if ev.empty:
                     continue
-                per_seed["steps"].append(ev["steps"].mean())
+                values = stage_values(t)
+                per_seed["steps"].append(values[f"stage {stage}: mean test-run steps"])
                 per_seed["evals"].append(ev["eval"].nunique())
-                ended = _column(ev, "ended_by", "").fillna("").astype(str)
-                for a in agents:
-                    by_a = ended_by(ev, a)
-                    for kind in ("wall", "robot"):
-                        share = (by_a & (ev["end"] == kind)).mean()
-                        per_seed.setdefault(f"{a} ({kind}) %", []).append(100 * share)
-                per_seed.setdefault("lasted %", []).append(100 * (ended == "").mean())
+                for a, kind in itertools.product(agents, ("wall", "robot")):
+                    share = values.get(f"stage {stage}: {a} ended by {kind} %", 0.0)
+                    per_seed.setdefault(f"{a} ({kind}) %", []).append(share)
+                per_seed.setdefault("lasted %", []).append(values[f"stage {stage}: lasted %"])
             if not per_seed["steps"]:
                 continue
             row = {"condition": cond.name, "stage": stage, "n": len(per_seed["steps"])}
