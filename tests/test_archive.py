@@ -4,7 +4,7 @@ recording; it never deletes a file."""
 
 from __future__ import annotations
 
-import json
+import shutil
 from pathlib import Path
 
 from typer.testing import CliRunner
@@ -79,18 +79,15 @@ def test_an_archived_trial_with_other_contents_is_refused_unless_replaced(
 def test_incomplete_trials_stay_out_and_an_empty_store_is_an_error(
     tiny_runs: Path, tmp_path: Path
 ) -> None:
-    runs = tiny_runs
+    runs = tmp_path / "runs"  # a copy: the other tests read the shared store meanwhile
+    shutil.copytree(tiny_runs, runs)
     (folder,) = runs.glob("tiny/*curriculum=none*/seed=1")
-    meta = TrialFolder(folder).meta()
     TrialFolder(folder).write_meta(status="interrupted")
-    try:
-        out = cli("archive", runs, tmp_path / "results")
-        assert out.returncode == 0
-        name = folder.relative_to(runs)
-        assert f"{name}: not complete, left out" in out.stdout
-        assert not (tmp_path / "results" / name).exists()
-    finally:
-        (folder / "meta.json").write_text(json.dumps(meta, indent=2, sort_keys=True) + "\n")
+    out = cli("archive", runs, tmp_path / "results")
+    assert out.returncode == 0
+    name = folder.relative_to(runs)
+    assert f"{name}: not complete, left out" in out.stdout
+    assert not (tmp_path / "results" / name).exists()
     (tmp_path / "empty").mkdir()
     empty = cli("archive", tmp_path / "empty", tmp_path / "results2")
     assert empty.returncode == 2 and "no complete trial" in empty.stderr

@@ -150,39 +150,49 @@ def test_figure_tables_are_the_means_over_seeds(store: Path, tmp_path: Path) -> 
 
 
 def test_verdicts_follow_the_data(store: Path, tmp_path: Path) -> None:
-    report(load([store])["exp"], tmp_path / "a")
-    summary = (tmp_path / "a" / "summary.md").read_text()
+    from mrbench.report import figures, measures
+    from mrbench.report.stats import detectable_difference
+
+    exp = load([store])["exp"]
+    a, b, c = verdicts(exp, figures.overtake_table(exp))
     # thirds of 4 windows: 2, 1, 1. Walls (7, 2, 2) and (5, 2, 0): first − middle 5 and 3;
     # contacts robot / 2, (1.75, 4, 1) and (1.75, 3, 0): middle − last 3 and 3
-    assert (
-        "(a) wall collisions fall early, robot collisions after the middle stage: "
-        "**reproduced**" in summary
-    )
-    assert "walls first − middle +4.0 [+3.0, +5.0], lower on 2 of 2 seeds" in summary
-    assert "robots middle − last +3.0 [+3.0, +3.0]" in summary
-    assert summary.count("  - criterion: ") == 3 and summary.count("  - the paper: ") == 3
-    assert "(b) fast robots overtake the slow one: **reproduced**" in summary
+    assert a.word == "reproduced"
+    assert (a.values["walls_fall"], a.values["walls_fall_low"]) == (4.0, 3.0)
+    assert (a.values["robots_fall"], a.values["robots_fall_low"]) == (3.0, 3.0)
+    assert b.word == "reproduced" and b.values["with curriculum_low"] == 1.0
     # n = 2 against 2 cannot reach p < 0.05 with Mann–Whitney: inconclusive, P = 1.00
-    assert "(c) the curriculum speeds learning up: **inconclusive**" in summary
-    assert "P(curriculum learns faster) = 1.00" in summary
+    assert c.word == "inconclusive" and c.values["probability"] == 1.0 and c.values["p"] > 0.05
+    with_c, without = exp.with_curriculum(), exp.without_curriculum()
     # final scores (last 3 evaluations): with 450, 456.7; without 150, 170; 2.80 × √(4.71²/2
     # + 14.14²/2) = 29.5 steps detectable with 80 % power
-    assert "differ by +293.3 steps (with − without)" in summary
-    assert "(sd 4.7 and 14.1)" in summary and "finds a difference of 29.5 steps" in summary
+    finals = [measures.final_scores(cond) for cond in (with_c, without)]
+    assert np.allclose(finals, [[450, 1370 / 3], [150, 170]])
+    assert round(detectable_difference(*finals, 0.05, 0.8), 1) == 29.5
     # without: last evaluations 100, 150, 200 and 120, 170, 220: variance of their mean
     # 2,500 / 3 each, against 200 between the finals 150 and 170; with: (2,500 / 3 +
     # 1,033.3 / 3) / 2 = 588.9 against 22.2. The noise alone predicts more than the seeds
     # show: it explains all of it
-    assert "accounts for 100 % (with curriculum) and 100 % (without)" in summary
+    assert measures.evaluation_noise_share(without) == measures.evaluation_noise_share(with_c) == 1
+
+    # the document prints each verdict as the object gives it, with the paper and criterion
+    report(exp, tmp_path / "a")
+    summary = (tmp_path / "a" / "summary.md").read_text()
+    for v in (a, b, c):
+        assert f"- {v.claim}: **{v.word}**: {v.numbers}\n  - the paper: {v.paper}\n" in summary
+    assert summary.count("  - criterion: ") == 3
+    assert "differ by +293.3 steps (with − without)" in summary  # the finals above
+    assert "finds a difference of 29.5 steps" in summary
 
     flipped = tmp_path / "flipped"
     make_trial(flipped, "curriculum=none", 0, [1, 2, 8, 9], [10, 4, 2, 2], [50, 100, 150, 200])
     make_trial(flipped, "curriculum=none", 1, [1, 2, 8, 9], [10, 4, 2, 2], [50, 100, 150, 200])
-    report(load([flipped])["exp"], tmp_path / "b")
-    summary = (tmp_path / "b" / "summary.md").read_text()
+    exp = load([flipped])["exp"]
+    a, b, _ = verdicts(exp, figures.overtake_table(exp))
     # walls (1.5, 8, 9) rise; contacts (3.5, 1, 1) stay flat after the middle third
-    assert "**not reproduced (walls and robots do not fall)**" in summary
-    assert "(b) fast robots overtake the slow one: **not reproduced**" in summary
+    assert a.word == "not reproduced (walls and robots do not fall)"
+    assert a.values["walls_fall"] < 0 and a.values["robots_fall"] == 0
+    assert b.word == "not reproduced"
 
 
 def test_partial_and_mismatched_trials_are_named_not_pooled(store: Path, tmp_path: Path) -> None:
