@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import copy
+import functools
 import json
 import subprocess
 import sys
@@ -22,6 +24,20 @@ from mrbench.store.runs import stored_config
 AGENTS = "slow,fast_1,fast_2"
 
 
+@functools.cache
+def _config(curriculum: str, gamma: float, world: str) -> dict:
+    """The stored config of make_trial's trials, composed once per condition (Hydra's
+    compose takes most of a made trial's time)."""
+    overrides = [f"curriculum={curriculum}", f"agent.gamma={gamma}", "train.eval_runs=2"]
+    return stored_config(compose([*overrides, f"world={world}", "seed=0"]))
+
+
+def test_the_seed_alone_differs() -> None:
+    """make_trial's shortcut: two seeds' stored configs differ in `seed` alone."""
+    one, two = (stored_config(compose(["curriculum=slow_first", f"seed={k}"])) for k in (0, 7))
+    assert {k for k in one if one[k] != two[k]} == {"seed"} and two["seed"] == 7
+
+
 def make_trial(
     root: Path,
     condition: str,
@@ -36,19 +52,11 @@ def make_trial(
     world: str = "paper",
 ) -> Path:
     """A trial folder as the pipeline writes it, with the given per-window and per-eval numbers."""
-    curriculum = condition.split("=", 1)[1]
-    cfg = compose(
-        [
-            f"curriculum={curriculum}",
-            f"seed={seed}",
-            f"agent.gamma={gamma}",
-            "train.eval_runs=2",
-            f"world={world}",
-        ]
-    )
+    config = copy.deepcopy(_config(condition.split("=", 1)[1], gamma, world))
+    config["seed"] = seed  # the only key a seed changes (test_the_seed_alone_differs)
     folder = root / experiment / condition / f"seed={seed}"
     folder.mkdir(parents=True)
-    (folder / "config.yaml").write_text(yaml.safe_dump(stored_config(cfg)))
+    (folder / "config.yaml").write_text(yaml.safe_dump(config))
     meta = {"status": status, "steps_done": 500 * len(wall), "steps_total": 500 * len(wall)}
     (folder / "meta.json").write_text(json.dumps(meta))
     steps = [500 * (i + 1) for i in range(len(wall))]
