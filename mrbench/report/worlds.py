@@ -118,16 +118,9 @@ def figure(exps: dict[str, Experiment], out: Path) -> pd.DataFrame:
             band = figures.eval_band(cond, "steps", solo=False)
             if band.empty or not exp.is_paper(cond):
                 continue  # the variants have their own figures
-            what = f"{name}: {figures.label(cond)} ({len(cond.trials)})"
+            named, shade = f"{name}: {figures.label(cond)} ({len(cond.trials)})", colour[cond.name]
             figures.band_line(
-                left,
-                band["multi_step"],
-                band,
-                "steps",
-                colour[cond.name],
-                0.15,
-                fmt=style,
-                label=what,
+                left, band["multi_step"], band, "steps", shade, 0.15, fmt=style, label=named
             )
             tables.append(_tidy(band, name, figures.label(cond), "test-run steps", "steps"))
         without = exp.without_curriculum()
