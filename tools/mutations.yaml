@@ -451,9 +451,9 @@
   - tests/test_rules.py
   - tests/test_trial.py
 - name: the worlds' final scores all from the experiment reported
-  path: mrbench/report/summary.py
-  old: '        paper_conditions = [c for c in world.conditions.values() if world.is_paper(c)]'
-  new: '        paper_conditions = [c for c in exp.conditions.values() if exp.is_paper(c)]'
+  path: mrbench/report/worlds.py
+  old: '    rows = [world(name, exp, finals[name]) for name, exp in exps.items()]'
+  new: '    rows = [world(name, list(exps.values())[-1], finals[name]) for name in exps]'
   tests:
   - tests/test_report.py::test_the_paper_world_is_reported_beside_the_first_world
 - name: a world's contact rule read from its restart's key

@@ -294,26 +294,12 @@ def _beside(exp: Experiment, others: dict[str, Experiment]) -> dict[str, Experim
 
 
 def _worlds_section(exp: Experiment, others: dict[str, Experiment]) -> list[str]:
-    """The paper's comparison in each world, side by side (worlds.py)."""
+    """The paper's comparison in each world, side by side (worlds.py), and why (reasons.py)."""
     found = _beside(exp, others)
-    rows = []
-    for name, world in found.items():
-        paper_conditions = [c for c in world.conditions.values() if world.is_paper(c)]
-        by_seed = measures.finals_by_seed(world)
-        rows.append(
-            worlds.World(
-                name=name,
-                finals={
-                    figures.label(c): str(iqm(measures.final_scores(c))) for c in paper_conditions
-                },
-                by_seed={figures.label(c): by_seed[c.name] for c in paper_conditions},
-                verdicts=verdicts.verdicts(world, figures.overtake_table(world)),
-            )
-        )
-    if not rows:
+    if not found:
         return []
     finals = {name: measures.finals_by_seed(world) for name, world in found.items()}
-    return worlds.section(rows, found) + reasons.section(found, finals)
+    return worlds.section(found, finals) + reasons.section(found, finals)
 
 
 def _ended_by_note(exp: Experiment) -> list[str]:

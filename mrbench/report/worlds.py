@@ -15,11 +15,11 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from mrbench.report import figures
+from mrbench.report import figures, measures
 from mrbench.report.aggregate import Experiment
 from mrbench.report.settings import settings
-from mrbench.report.stats import paired, smallest_p
-from mrbench.report.verdicts import Verdict
+from mrbench.report.stats import iqm, paired, smallest_p
+from mrbench.report.verdicts import Verdict, verdicts
 
 # The config keys whose values tell the worlds apart (conf/world/*.yaml).
 RULES: Final = (
@@ -32,12 +32,24 @@ STYLES: Final = ("--", "-", ":", "-.")  # one line style per world, in the setti
 
 @dataclass(frozen=True)
 class World:
-    """One experiment's row of the side-by-side table, computed by summary.py."""
+    """One experiment's column of the side-by-side table."""
 
     name: str  # the experiment, e.g. paper_world
     finals: dict[str, str]  # condition label → IQM of final scores, interval and n
     by_seed: dict[str, dict[int, float]]  # condition label → seed → final score
     verdicts: list[Verdict]  # (a) to (c)
+
+
+def world(name: str, exp: Experiment, by_seed: dict[str, dict[int, float]]) -> World:
+    """The column of one experiment: its paper conditions' final scores (`by_seed`:
+    condition → seed → final score) and its verdicts."""
+    paper_conditions = [c for c in exp.conditions.values() if exp.is_paper(c)]
+    return World(
+        name=name,
+        finals={figures.label(c): str(iqm(measures.final_scores(c))) for c in paper_conditions},
+        by_seed={figures.label(c): by_seed[c.name] for c in paper_conditions},
+        verdicts=verdicts(exp, figures.overtake_table(exp)),
+    )
 
 
 def rules(exp: Experiment) -> str:
@@ -63,8 +75,12 @@ def present(experiments: dict[str, Experiment]) -> dict[str, Experiment]:
     }
 
 
-def section(rows: list[World], exps: dict[str, Experiment]) -> list[str]:
-    """Markdown: the worlds' rules, seeds, final scores and verdicts in one table."""
+def section(
+    exps: dict[str, Experiment], finals: dict[str, dict[str, dict[int, float]]]
+) -> list[str]:
+    """Markdown: the worlds' rules, seeds, final scores and verdicts in one table.
+    `finals`: experiment → condition → seed → final score."""
+    rows = [world(name, exp, finals[name]) for name, exp in exps.items()]
     names = [w.name for w in rows]
     lines = ["", "## The paper's comparison in each world (worlds.png)", ""]
     lines += [
