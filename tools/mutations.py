@@ -85,7 +85,10 @@ def run_one(m: Mutation, python: str) -> dict[str, object]:
     with tempfile.TemporaryDirectory(prefix="mrbench-mutant-") as tmp:
         for part in ("mrbench", "tests", "pyproject.toml"):
             src = ROOT / part
-            (shutil.copytree if src.is_dir() else shutil.copy)(src, Path(tmp) / part)
+            if src.is_dir():  # no bytecode caches: the mutant's own source is what runs
+                shutil.copytree(src, Path(tmp) / part, ignore=shutil.ignore_patterns("__pycache__"))
+            else:
+                shutil.copy(src, Path(tmp) / part)
         if (ROOT / "results").is_dir():  # the archive the report's tests read, never write
             (Path(tmp) / "results").symlink_to(ROOT / "results")
         target = Path(tmp) / m.path

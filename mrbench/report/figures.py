@@ -86,11 +86,18 @@ def save(fig: plt.Figure, out: Path, stem: str, svg: bool = True) -> list[Path]:
 
 
 def band_line(
-    ax: plt.Axes, x: Any, table: pd.DataFrame, prefix: str, colour: str, alpha: float, **line: Any
+    ax: plt.Axes,
+    x: Any,
+    table: pd.DataFrame,
+    prefix: str,
+    colour: str,
+    alpha: float,
+    label: str,
+    fmt: str = "-",
 ) -> None:
-    """The mean curve `<prefix>_mean` of a band table and its 95 % band (`_low`, `_high`)
-    over `x`, in one colour; `line` goes to the curve (its style as `fmt`, a label)."""
-    ax.plot(x, table[f"{prefix}_mean"], line.pop("fmt", "-"), color=colour, **line)
+    """The mean curve `<prefix>_mean` of a band table, drawn `fmt` and labelled, and its
+    95 % band (`_low`, `_high`) over `x`, in one colour."""
+    ax.plot(x, table[f"{prefix}_mean"], fmt, color=colour, label=label)
     ax.fill_between(x, table[f"{prefix}_low"], table[f"{prefix}_high"], color=colour, alpha=alpha)
 
 

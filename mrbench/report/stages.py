@@ -100,6 +100,8 @@ def stage_values(trial: TrialData) -> dict[str, float]:
     the share of test runs each robot present ended by a wall or, with another robot
     present, a robot, and the share that lasted to the end (computed once per trial; the
     stage table and `mrbench compare` read them)."""
+    # kept beside the dataclass's fields, not in one: a trial cut by `compare.upto`
+    # (dataclasses.replace) starts without it and computes its own
     values = trial.__dict__.get("_stage_values")
     if values is None:
         values = {}
