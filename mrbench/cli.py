@@ -114,8 +114,8 @@ def report(
         experiments = load(runs_dirs or [Path("runs")])
     except ReportError as err:
         raise fail(str(err)) from None
+    from mrbench.report.build import report as write_report  # matplotlib: only now
     from mrbench.report.settings import settings
-    from mrbench.report.summary import report as write_report  # matplotlib: only now
 
     for name, exp in sorted(experiments.items()):
         if not exp.conditions:

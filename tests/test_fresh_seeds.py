@@ -9,9 +9,9 @@ from pathlib import Path
 
 import pytest
 
-from mrbench.report import fresh_seeds, summary
+from mrbench.report import build, fresh_seeds
 from mrbench.report.aggregate import load
-from mrbench.report.summary import report
+from mrbench.report.build import report
 
 ROOT = Path(__file__).resolve().parent.parent
 ARCHIVE = ROOT / "results"
@@ -71,7 +71,7 @@ def test_the_confirmatory_report_compares_its_seeds_with_its_worlds_exploratory_
     assert "(n = none 6, slow_first 6)" in text
     assert "P(curriculum learns faster) = " in text and "n = 6 vs 6" in text
     # the exploratory world's report, its figures and summary.md left out (test_report.py)
-    monkeypatch.setattr(summary, "_draw_and_write", lambda *args: None)
+    monkeypatch.setattr(build, "_draw_and_write", lambda *args: None)
     report(found["paper_world"], tmp_path / "out" / "paper_world", others=found)
     assert (tmp_path / "out" / "paper_world" / "plan_tests.md").exists()
     assert not (tmp_path / "out" / "paper_world" / "against_exploratory.md").exists()

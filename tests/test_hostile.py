@@ -144,7 +144,7 @@ def test_a_report_that_fails_writes_nothing(
 ) -> None:
     from mrbench.report import figures
     from mrbench.report.aggregate import load
-    from mrbench.report.summary import report
+    from mrbench.report.build import report
 
     def broken(*args: object) -> None:
         raise RuntimeError("the overtakes figure failed")

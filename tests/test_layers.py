@@ -4,6 +4,7 @@ hidden or not (imports inside functions count)."""
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 import mrbench
@@ -110,3 +111,19 @@ def test_the_cycle_finder_finds_a_hidden_cycle() -> None:
 def test_no_module_of_mrbench_imports_itself_round_a_cycle() -> None:
     graph = import_graph()
     assert find_cycle(graph) is None, " → ".join(find_cycle(graph) or [])
+
+
+# The report's modules that write a document (mrbench/report/__init__.py); the others compute.
+WRITERS = {"summary", "confirm", "passes", "fresh_seeds", "compare"}
+
+
+def test_only_the_reports_writers_hold_its_headings() -> None:
+    """A markdown heading in a computing module of report/ is a document's prose left outside
+    the module that writes it. Fails with a section writer back in screen.py or worlds.py."""
+    found = [
+        p.name
+        for p in (ROOT / "report").glob("*.py")
+        if p.stem not in WRITERS and re.search(r"\"#{1,4} ", p.read_text())
+    ]
+    assert found == []
+    assert re.search(r"\"#{1,4} ", (ROOT / "report" / "summary.py").read_text())  # it sees one

@@ -17,7 +17,8 @@ import yaml
 
 from mrbench.config import compose
 from mrbench.report.aggregate import ReportError, load
-from mrbench.report.summary import REPRODUCES, report
+from mrbench.report.build import report
+from mrbench.report.summary import REPRODUCES
 from mrbench.report.verdicts import overtakes, verdicts
 from mrbench.store.runs import stored_config
 
@@ -402,6 +403,7 @@ def test_the_variants_are_reported_beside_the_papers_conditions(tmp_path: Path) 
 
 
 def test_the_variants_final_scores_are_paired_with_the_same_seeds(tmp_path: Path) -> None:
+    from mrbench.report import summary as summary_module
     from mrbench.report import variants
     from mrbench.report.measures import finals_by_seed
 
@@ -433,9 +435,18 @@ def test_the_variants_final_scores_are_paired_with_the_same_seeds(tmp_path: Path
     some = variants.side_by_side(exp, {"curriculum=slow_first_eps": {2: 1.0}})
     assert some[["seed", "final"]].to_dict("records") == [{"seed": 2, "final": 1.0}]
     assert some[["none", "slow_first"]].isna().all(axis=None)
-    lines = variants.comparisons(table)
-    # only seed 0 is shared: +80 against slow_first, +50 against none, one seed: no interval
-    # and one seed can give no p below 1
+    pairs = variants.pairs(table)
+    # only seed 0 is shared: +50 against none, +80 against slow_first, higher on it; one
+    # seed: no interval, and one seed can give no p below 1
+    assert [(v, c, n) for v, c, n, _ in pairs] == [
+        ("slow_first_eps", "none", 1),
+        ("slow_first_eps", "slow_first", 1),
+    ]
+    assert [(p.difference.value, p.wins, p.p_value) for *_, p in pairs] == [
+        (50.0, 1, 1.0),
+        (80.0, 1, 1.0),
+    ]
+    lines = summary_module._variant_lines(table)
     tail = (
         "higher on 1 of 1 seeds; Wilcoxon signed-rank p = 1.000 "
         "(the smallest 1 seeds can give: 1.000)"
@@ -987,7 +998,7 @@ def test_a_stopped_reports_temporary_folder_goes_with_the_next_report(tmp_path: 
     it once its process is gone, and leaves a running report's own (and a user's)."""
     import os
 
-    from mrbench.report.summary import _clear_stopped
+    from mrbench.report.build import _clear_stopped
 
     out = tmp_path / "paper_world"
     stopped = tmp_path / f".paper_world.{2**22 + 12345}.abc.tmp"  # above Linux's pid_max

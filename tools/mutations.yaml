@@ -452,8 +452,8 @@
   - tests/test_trial.py
 - name: the worlds' final scores all from the experiment reported
   path: mrbench/report/worlds.py
-  old: '    rows = [world(name, exp, finals[name]) for name, exp in exps.items()]'
-  new: '    rows = [world(name, list(exps.values())[-1], finals[name]) for name in exps]'
+  old: '    return [world(name, exp, finals[name]) for name, exp in exps.items()]'
+  new: '    return [world(name, list(exps.values())[-1], finals[name]) for name in exps]'
   tests:
   - tests/test_report.py::test_the_paper_world_is_reported_beside_the_first_world
 - name: a world's contact rule read from its restart's key
@@ -463,7 +463,7 @@
   tests:
   - tests/test_report.py::test_the_paper_world_is_reported_beside_the_first_world
 - name: the worlds side by side in the first world's report too
-  path: mrbench/report/summary.py
+  path: mrbench/report/worlds.py
   old: exp.name == settings().paper_experiments[0] or len(found) < 2
   new: len(found) < 2
   tests:
@@ -505,7 +505,7 @@
   tests:
   - tests/test_report.py::test_the_verdicts_read_the_papers_conditions_beside_a_variant_of_them
 - name: a report again leaves an earlier report's figure it no longer draws
-  path: mrbench/report/summary.py
+  path: mrbench/report/build.py
   old: '            if path.is_file() and path.stem in OWN_STEMS and path.name not in made:'
   new: '            if False:'
   tests:

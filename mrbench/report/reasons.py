@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from typing import Final
 
 import numpy as np
+import pandas as pd
 
 from mrbench.report import measures, stages
 from mrbench.report.aggregate import Condition, Experiment, TrialData
@@ -157,70 +158,56 @@ def _difference(with_c: dict[int, float], without: dict[int, float]) -> str:
     return f"{d.value:+.1f} [{d.low:+.1f}, {d.high:+.1f}], higher on {comp.wins} of {len(seeds)}"
 
 
-def _rho(
-    exp: Experiment, robots: Robots, curriculum: str, finals: dict[str, dict[int, float]]
-) -> str:
+@dataclass(frozen=True)
+class World:
+    """One experiment with both paper conditions and a curriculum with fixed stages."""
+
+    exp: Experiment
+    robots: Robots
+    without: Condition
+    with_c: Condition
+
+
+def usable(exps: dict[str, Experiment]) -> dict[str, World]:
+    """The experiments whose reasons for (c) can be read, by name."""
+    found = {}
+    for name, exp in exps.items():
+        spans = robots(exp)
+        without = exp.paper(settings().paper_conditions[0])
+        with_c = exp.paper(settings().paper_conditions[1])
+        if spans is not None and without is not None and with_c is not None:
+            found[name] = World(exp, spans, without, with_c)
+    return found
+
+
+def table(worlds: dict[str, World]) -> pd.DataFrame:
+    """One row per measure and world, with and without curriculum, paired by seed."""
+    rows = []
+    for measure in MEASURES:
+        for name, w in worlds.items():
+            off, on = (
+                _per_seed(w.without, measure, w.robots),
+                _per_seed(w.with_c, measure, w.robots),
+            )
+            rows.append(
+                {
+                    "measure": measure.what,
+                    "world": f"`{name}`",
+                    "without curriculum": _cell(off),
+                    "with curriculum": _cell(on),
+                    "with − without, paired": _difference(on, off),
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+def rho(world: World, finals: dict[str, dict[int, float]]) -> str:
     """Spearman ρ between the score of the network the slow robot is frozen with and the
-    trial's final score, over the seeds of condition `curriculum`."""
-    table = stages.hand_over(exp, robots.slow, finals)
+    trial's final score, over the seeds of the world's curriculum condition (`finals`:
+    condition → seed → final score)."""
+    table = stages.hand_over(world.exp, world.robots.slow, finals)
     if not table.empty:
-        table = table[table["condition"] == curriculum]
+        table = table[table["condition"] == world.with_c.name]
     if (found := stages.hand_over_rho(table)) is None:
         return f"needs 3 seeds that differ (n = {len(table)})"
     return f"{found[0]:.2f} (p = {found[1]:.3f}, n = {len(table)})"
-
-
-def section(
-    exps: dict[str, Experiment], finals: dict[str, dict[str, dict[int, float]]]
-) -> list[str]:
-    """Markdown: one row per measure and world, with and without curriculum, paired.
-    `finals`: experiment → condition → seed → final score."""
-    worlds = {}
-    for name, exp in exps.items():
-        found = robots(exp)
-        without = exp.paper(settings().paper_conditions[0])
-        with_c = exp.paper(settings().paper_conditions[1])
-        if found is not None and without is not None and with_c is not None:
-            worlds[name] = (exp, found, without, with_c)
-    if not worlds:
-        return []
-    lines = [
-        "",
-        "### Verdict (c) in each world: what the stage tables say about why",
-        "",
-        "Mean over seeds [95 % bootstrap interval], and the paired difference with curriculum "
-        "minus without over the seeds both conditions ran. A robot's first learning steps are "
-        "those the curriculum's fixed stages give it ("
-        + "; ".join(
-            f"`{name}`: " + ", ".join(f"{a} {s:,}" for a, s in found.spans.items())
-            for name, (_, found, _, _) in worlds.items()
-        )
-        + "), counted in both conditions. The environment steps both conditions evaluate "
-        "all robots at: "
-        + "; ".join(
-            f"`{name}`: {found.shared[0]:,} to {found.shared[1]:,}"
-            for name, (_, found, _, _) in worlds.items()
-        )
-        + " (the curriculum's first three-robot evaluation to the last one without it). "
-        "A contact is charged as the world's rule says (`robots.contact`: both robots, or the "
-        "one that made it), so that row compares the conditions within a world, not the worlds. "
-        "`–`: not recorded by those trials (the first world's test runs credited "
-        "ends in a fixed order).",
-        "",
-        "| measure | world | without curriculum | with curriculum | with − without, paired |",
-        "|---|---|---|---|---|",
-    ]
-    for measure in MEASURES:
-        for name, (_, found, without, with_c) in worlds.items():
-            off, on = _per_seed(without, measure, found), _per_seed(with_c, measure, found)
-            lines.append(
-                f"| {measure.what} | `{name}` | {_cell(off)} | {_cell(on)} | "
-                f"{_difference(on, off)} |"
-            )
-    lines.append("")
-    for name, (exp, found, _, with_c) in worlds.items():
-        lines.append(
-            f"- `{name}`: Spearman ρ(score of the network {found.slow} is frozen with, final "
-            f"score) = {_rho(exp, found, with_c.name, finals[name])}"
-        )
-    return lines

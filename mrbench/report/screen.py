@@ -7,12 +7,15 @@ comparison is per seed (paired), as for the curriculum variants.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import pandas as pd
 
 from mrbench.report import collisions, measures, stages, verdicts
 from mrbench.report.aggregate import Condition, Experiment
-from mrbench.report.stats import paired, smallest_p
+from mrbench.report.stats import Paired, paired
+from mrbench.report.verdicts import Verdict
 
 Finals = dict[str, dict[int, float]]  # condition → seed → final score (measures.finals_by_seed)
 
@@ -34,13 +37,29 @@ def _row(name: str, cond: Condition, seeds: list[int], finals: dict[int, float])
     }
 
 
+@dataclass(frozen=True)
+class Reading:
+    """One reading of the world against the first world on the seeds both ran."""
+
+    name: str  # the condition's overrides, e.g. world=paper
+    walls: Verdict  # verdict (a) on the reading's own trials
+    seeds: list[int]
+    final: Paired | None  # reading − first world, paired by seed (None: below 2 seeds)
+    counterclockwise: Paired | None  # the same for the counterclockwise windows' share
+
+
+def baseline(paper: Experiment | None) -> Condition | None:
+    """The first world's no-curriculum trials the readings are set against."""
+    return paper.without_curriculum() if paper is not None else None
+
+
 def table(
     screen: Experiment, paper: Experiment | None, finals: Finals, paper_finals: Finals
-) -> tuple[pd.DataFrame, list[str]]:
-    """One row per reading and one for the first world on the seeds they share, and the
-    paired comparisons of each reading with the first world."""
-    base = paper.without_curriculum() if paper is not None else None
-    rows, lines = [], []
+) -> tuple[pd.DataFrame, list[Reading]]:
+    """One row per reading and one for the first world on the seeds they share, and each
+    reading's comparison with the first world."""
+    base = baseline(paper)
+    rows, readings = [], []
     for cond in screen.conditions.values():
         reading = ",".join(p for p in cond.name.split(",") if not p.startswith("curriculum="))
         seeds = cond.seeds if base is None else sorted(set(cond.seeds) & set(base.seeds))
@@ -52,8 +71,8 @@ def table(
         mine = finals[cond.name]
         rows.append(_row(reading, cond, seeds, mine))
         walls = verdicts.walls_then_robots(cond)
-        lines.append(f"- verdict (a), `{reading}`: **{walls.word}**: {walls.numbers}")
         if base is None or len(seeds) < 2:
+            readings.append(Reading(reading, walls, seeds, None, None))
             continue
         comp = paired(np.array([mine[s] for s in seeds]), np.array([theirs[s] for s in seeds]))
         ccw = paired(
@@ -64,40 +83,5 @@ def table(
                 [collisions.counterclockwise_share(t) for t in base.trials if t.seed in seeds]
             ),
         )
-        lines.append(
-            f"- `{reading}` − first world, seeds {', '.join(map(str, seeds))}: final score "
-            f"{comp.difference} steps, higher on {comp.wins} of {len(seeds)} (Wilcoxon p = "
-            f"{comp.p_value:.3f}; the smallest {len(seeds)} seeds can give: "
-            f"{smallest_p(len(seeds)):.3f}); counterclockwise windows "
-            f"{100 * ccw.difference.value:+.1f} percentage points"
-        )
-    return pd.DataFrame(rows), lines
-
-
-def section(
-    screen: Experiment, paper: Experiment | None, finals: Finals, paper_finals: Finals
-) -> list[str]:
-    """summary.md's screen section."""
-    shown, lines = table(screen, paper, finals, paper_finals)
-    if shown.empty:
-        return []
-    base = paper.without_curriculum() if paper is not None else None
-    where = (
-        f"the first world's `{base.name}` trials of `{paper.name}` on the same seeds"
-        if paper is not None and base is not None
-        else "no first-world baseline (report it beside the paper experiment's trials)"
-    )
-    return [
-        "",
-        "## The screen: each reading of the paper's world against the first world",
-        "",
-        f"Without curriculum; baseline: {where}. Mean over seeds, 95 % bootstrap interval "
-        "over seeds. Counterclockwise windows: three-robot training windows in which some "
-        "robot's mean progress along the centre line was negative. Robot contacts count "
-        "each contact once (the first world's: robot collisions / 2). Final score: mean "
-        "test-run steps over the last evaluations (summary's Statistics).",
-        "",
-        *stages.markdown(shown),
-        "",
-        *lines,
-    ]
+        readings.append(Reading(reading, walls, seeds, comp, ccw))
+    return pd.DataFrame(rows), readings

@@ -1,22 +1,19 @@
-"""summary.md: what was pooled, the assumptions, the statistics, a verdict per finding."""
+"""summary.md, every sentence of it: what was pooled, the assumptions, the statistics, a
+verdict per finding, and the sections on the curriculum's stages, the screen, the worlds and
+the variants around the tables the modules that compute them build."""
 
 from __future__ import annotations
 
 import json
-import os
-import shutil
-import tempfile
 from pathlib import Path
 from typing import Any, Final
 
 import numpy as np
 import pandas as pd
 
-from mrbench.machine.procs import alive
 from mrbench.report import (
     confirm,
     figures,
-    fresh_seeds,
     measures,
     reasons,
     retests,
@@ -29,11 +26,13 @@ from mrbench.report import (
 from mrbench.report.aggregate import Experiment, TrialData
 from mrbench.report.settings import settings
 from mrbench.report.stats import (
+    Paired,
     detectable_difference,
     iqm,
     paired,
     prob_improvement,
     seeds_needed,
+    smallest_p,
 )
 
 # SPEC §2: our defaults where the paper is silent, as config keys.
@@ -79,15 +78,6 @@ def _get(config: dict[str, Any], dotted: str) -> Any:
     for part in dotted.split("."):
         node = node.get(part) if isinstance(node, dict) else None
     return node
-
-
-def _clear_stopped(out: Path) -> None:
-    """Remove the temporary folders of reports into `out` that were stopped half way (their
-    process is gone); a report still running keeps its own."""
-    for left in out.parent.glob(f".{out.name}.*.tmp"):
-        pid = left.name[len(out.name) + 2 :].split(".")[0]
-        if left.is_dir() and pid.isdigit() and not alive(int(pid)):
-            shutil.rmtree(left, ignore_errors=True)
 
 
 def _commit(meta: dict) -> str:
@@ -274,7 +264,7 @@ def write(
     if any("world=" in c.name for c in exp.conditions.values()):
         base = paper if paper is not exp else None
         base_finals = measures.finals_by_seed(base) if base is not None else {}
-        lines += screen.section(exp, base, measures.finals_by_seed(exp), base_finals)
+        lines += _screen_section(exp, base, measures.finals_by_seed(exp), base_finals)
     lines += _worlds_section(exp, others or {})
     if chosen:
         lines += ["", "## Drawn test runs (trajectory.png)", ""]
@@ -284,22 +274,164 @@ def write(
     return path
 
 
-def _beside(exp: Experiment, others: dict[str, Experiment]) -> dict[str, Experiment]:
-    """The paper experiments to set beside `exp` (itself included), when `exp` is one of
-    them other than the first and another has trials; {} otherwise."""
-    found = worlds.present({**others, exp.name: exp})
-    if exp.name not in found or exp.name == settings().paper_experiments[0] or len(found) < 2:
-        return {}
-    return found
+def waiting(exp: Experiment, out: Path, done: int, total: int) -> Path:
+    """summary.md of the confirmatory plan's experiment while its trials are still running:
+    how many are in, and nothing computed on them (the plan's stopping rule)."""
+    path = out / "summary.md"
+    path.write_text(
+        f"# {exp.name}\n\nThe confirmatory plan's trials (docs/preregistration.md): "
+        f"{done} of {total} complete. Nothing on them is computed or drawn until all "
+        "are in.\n"
+    )
+    return path
+
+
+def _paired_scores(comp: Paired, n: int) -> str:
+    """A paired comparison of final scores over `n` seeds, as the screen and the worlds
+    print it."""
+    return (
+        f"final score {comp.difference} steps, higher on {comp.wins} of {n} (Wilcoxon p = "
+        f"{comp.p_value:.3f}; the smallest {n} seeds can give: {smallest_p(n):.3f})"
+    )
+
+
+def _screen_section(
+    exp: Experiment, paper: Experiment | None, finals: screen.Finals, paper_finals: screen.Finals
+) -> list[str]:
+    """Each reading of the world against the first world (screen.py)."""
+    shown, readings = screen.table(exp, paper, finals, paper_finals)
+    if shown.empty:
+        return []
+    base = screen.baseline(paper)
+    where = (
+        f"the first world's `{base.name}` trials of `{paper.name}` on the same seeds"
+        if paper is not None and base is not None
+        else "no first-world baseline (report it beside the paper experiment's trials)"
+    )
+    lines = [
+        "",
+        "## The screen: each reading of the paper's world against the first world",
+        "",
+        f"Without curriculum; baseline: {where}. Mean over seeds, 95 % bootstrap interval "
+        "over seeds. Counterclockwise windows: three-robot training windows in which some "
+        "robot's mean progress along the centre line was negative. Robot contacts count "
+        "each contact once (the first world's: robot collisions / 2). Final score: mean "
+        "test-run steps over the last evaluations (summary's Statistics).",
+        "",
+        *stages.markdown(shown),
+        "",
+    ]
+    for r in readings:
+        lines.append(f"- verdict (a), `{r.name}`: **{r.walls.word}**: {r.walls.numbers}")
+        if r.final is not None and r.counterclockwise is not None:
+            lines.append(
+                f"- `{r.name}` − first world, seeds {', '.join(map(str, r.seeds))}: "
+                f"{_paired_scores(r.final, len(r.seeds))}; counterclockwise windows "
+                f"{100 * r.counterclockwise.difference.value:+.1f} percentage points"
+            )
+    return lines
 
 
 def _worlds_section(exp: Experiment, others: dict[str, Experiment]) -> list[str]:
     """The paper's comparison in each world, side by side (worlds.py), and why (reasons.py)."""
-    found = _beside(exp, others)
+    found = worlds.beside(exp, others)
     if not found:
         return []
     finals = {name: measures.finals_by_seed(world) for name, world in found.items()}
-    return worlds.section(found, finals) + reasons.section(found, finals)
+    return _worlds_table(found, finals) + _reasons_table(found, finals)
+
+
+def _worlds_table(
+    exps: dict[str, Experiment], finals: dict[str, dict[str, dict[int, float]]]
+) -> list[str]:
+    """The worlds' rules, seeds, final scores and verdicts in one table. `finals`:
+    experiment → condition → seed → final score."""
+    rows = worlds.columns(exps, finals)
+    names = [w.name for w in rows]
+    lines = ["", "## The paper's comparison in each world (worlds.png)", ""]
+    lines += [
+        "Each column is one experiment's run of the paper's comparison, in its own world "
+        "(n seeds per cell): final scores of the paper's two conditions, and each verdict as "
+        "that experiment's own report gives it. Below the table, each condition's final "
+        "scores paired by seed across the worlds (a seed draws the same start poses and first "
+        "networks in both). Figure: Fig. 9 (left) and Fig. 6 without curriculum (right), one "
+        "line style per world.",
+        "",
+        "| | " + " | ".join(f"`{n}`" for n in names) + " |",
+        "|---" * (len(names) + 1) + "|",
+        "| rules | " + " | ".join(worlds.rules(exps[n]) for n in names) + " |",
+    ]
+    for label in dict.fromkeys(label for w in rows for label in w.finals):
+        cells = [w.finals.get(label, "–") for w in rows]
+        lines.append(f"| final score, {label} | " + " | ".join(cells) + " |")
+    for i, verdict in enumerate(rows[0].verdicts):
+        cells = [f"**{w.verdicts[i].word}**" for w in rows]
+        lines.append(f"| {verdict.claim} | " + " | ".join(cells) + " |")
+    lines += ["", "Final score: IQM over seeds with its 95 % bootstrap interval.", ""]
+    for a in worlds.across(rows):
+        lines.append(
+            f"- `{a.world}` − `{a.first}`, {a.label}, seeds {', '.join(map(str, a.seeds))}: "
+            f"{_paired_scores(a.comp, len(a.seeds))}"
+        )
+    lines += ["", "The verdicts:", ""]
+    for w in rows:
+        for v in w.verdicts:
+            lines.append(f"- `{w.name}` {v.claim.split(' ')[0]} **{v.word}**: {v.numbers}")
+    return lines
+
+
+def _reasons_table(
+    exps: dict[str, Experiment], finals: dict[str, dict[str, dict[int, float]]]
+) -> list[str]:
+    """Verdict (c)'s measures and §4.2's reasons in each world, with and without curriculum
+    (reasons.py). `finals`: experiment → condition → seed → final score."""
+    found = reasons.usable(exps)
+    if not found:
+        return []
+    lines = [
+        "",
+        "### Verdict (c) in each world: what the stage tables say about why",
+        "",
+        "Mean over seeds [95 % bootstrap interval], and the paired difference with curriculum "
+        "minus without over the seeds both conditions ran. A robot's first learning steps are "
+        "those the curriculum's fixed stages give it ("
+        + "; ".join(
+            f"`{name}`: " + ", ".join(f"{a} {s:,}" for a, s in w.robots.spans.items())
+            for name, w in found.items()
+        )
+        + "), counted in both conditions. The environment steps both conditions evaluate "
+        "all robots at: "
+        + "; ".join(
+            f"`{name}`: {w.robots.shared[0]:,} to {w.robots.shared[1]:,}"
+            for name, w in found.items()
+        )
+        + " (the curriculum's first three-robot evaluation to the last one without it). "
+        "A contact is charged as the world's rule says (`robots.contact`: both robots, or the "
+        "one that made it), so that row compares the conditions within a world, not the worlds. "
+        "`–`: not recorded by those trials (the first world's test runs credited "
+        "ends in a fixed order).",
+        "",
+        *stages.markdown(reasons.table(found)),
+        "",
+    ]
+    for name, w in found.items():
+        lines.append(
+            f"- `{name}`: Spearman ρ(score of the network {w.robots.slow} is frozen with, final "
+            f"score) = {reasons.rho(w, finals[name])}"
+        )
+    return lines
+
+
+def _variant_lines(table: pd.DataFrame) -> list[str]:
+    """Per variant and paper condition (variants.pairs): the paired mean difference of final
+    scores with its interval, on how many of the shared seeds the variant scores higher, and
+    the signed-rank test's p beside the smallest p that many seeds can give."""
+    return [
+        f"- `{variant}` − `{curriculum}`, same seeds: {comp.difference} steps; "
+        f"higher on {comp.wins} of {n} seeds; Wilcoxon signed-rank p = "
+        f"{comp.p_value:.3f} (the smallest {n} seeds can give: {smallest_p(n):.3f})"
+        for variant, curriculum, n, comp in variants.pairs(table)
+    ]
 
 
 def _ended_by_note(exp: Experiment) -> list[str]:
@@ -474,7 +606,9 @@ def _variants_section(exp: Experiment) -> list[str]:
         "",
         "Paired mean difference with its 95 % bootstrap interval over the shared seeds.",
         "",
-        *variants.markdown(table),
+        *stages.markdown(variants.shown(table)),
+        "",
+        *_variant_lines(table),
     ]
     labels = _readings("chosen after the fact")
     for reading, scores in retests.readings(exp).items():
@@ -485,7 +619,7 @@ def _variants_section(exp: Experiment) -> list[str]:
                 f"The final networks tested again {labels[reading]} (`mrbench retest`):",
                 "",
             ]
-            lines += variants.comparisons(retested)
+            lines += _variant_lines(retested)
     return lines
 
 
@@ -517,100 +651,3 @@ def _hand_over_section(exp: Experiment, slow: str) -> list[str]:
                 f"n = {len(rows)} seeds)",
             ]
     return lines
-
-
-def _video(exp: Experiment, out: Path) -> dict[str, str]:
-    """The longest late test run as longest_test_run.mp4 (mrbench video), and where from."""
-    from mrbench.view.traces import load_run
-    from mrbench.view.video import write_video
-
-    longest = figures.pick_runs(exp)[2]
-    if longest is None:
-        return {}
-    trial, k, j = longest[:3]
-    write_video(
-        load_run(trial.path, k, j), out / "longest_test_run.mp4", out / "longest_test_run.png"
-    )
-    return {
-        "video of the longest late test run ([longest_test_run.mp4](longest_test_run.mp4))": (
-            f"{trial.name}, evaluation {k}, test run {j}; "
-            f"`mrbench video RUNS_DIR/{trial.name} --eval {k} --run {j}`"
-        )
-    }
-
-
-# the names of the files a report writes (fig6_collisions.png, .svg, .csv, …); any other
-# file in its folder is the user's and stays
-OWN_STEMS: Final = frozenset(
-    (
-        "fig6_collisions",
-        "fig9_curriculum",
-        "overtakes",
-        "trajectory",
-        "longest_test_run",
-        "worlds",
-        "summary",
-        "plan_tests",
-        fresh_seeds.NAME,
-        "fig6_compare",
-        "fig9_compare",
-    )
-)
-
-
-def _draw_and_write(
-    exp: Experiment, tmp: Path, paper: Experiment | None, others: dict[str, Experiment] | None
-) -> None:
-    """The figures and summary.md of one experiment into `tmp`."""
-    without = exp.without_curriculum()
-    if without is not None:
-        figures.fig6(exp, without, tmp)
-    figures.fig9(exp, tmp)
-    over = figures.overtakes(exp, tmp)
-    chosen = figures.trajectories(exp, tmp)
-    chosen |= _video(exp, tmp)
-    if beside := _beside(exp, others or {}):
-        worlds.figure(beside, tmp)
-    write(exp, tmp, over, chosen, paper, others)
-
-
-def report(
-    exp: Experiment,
-    out: Path,
-    paper: Experiment | None = None,
-    others: dict[str, Experiment] | None = None,
-) -> list[Path]:
-    """Every file of one experiment's report into `out`, whole or not at all: written into
-    a temporary folder beside it, then moved in; `paper`, the paper experiment's trials,
-    is the first-world baseline of a screen of the world's readings; `others`, every
-    experiment loaded, where the paper's comparison in another world is looked up."""
-    out.parent.mkdir(parents=True, exist_ok=True)
-    _clear_stopped(out)
-    tmp = Path(
-        tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}.{os.getpid()}.", suffix=".tmp")
-    )
-    try:
-        planned = exp.name == confirm.plan().experiment
-        done, total = confirm.complete(exp) if planned else (0, 0)
-        if planned and done < total:  # the plan's stopping rule: no look at its seeds before
-            (tmp / "summary.md").write_text(
-                f"# {exp.name}\n\nThe confirmatory plan's trials (docs/preregistration.md): "
-                f"{done} of {total} complete. Nothing on them is computed or drawn until all "
-                "are in.\n"
-            )
-        else:
-            _draw_and_write(exp, tmp, paper, others)
-        if planned or exp.name in settings().paper_experiments:
-            confirm.write(exp, tmp)
-        if planned:
-            fresh_seeds.write(exp, others or {}, tmp)
-        out.mkdir(exist_ok=True)
-        made = {path.name for path in tmp.iterdir()}
-        for path in out.iterdir():  # an earlier report's figure this one no longer draws
-            if path.is_file() and path.stem in OWN_STEMS and path.name not in made:
-                path.unlink()
-        for path in sorted(tmp.iterdir()):
-            os.replace(path, out / path.name)
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
-    return sorted(out.iterdir())

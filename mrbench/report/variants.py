@@ -7,10 +7,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from mrbench.report import stages
 from mrbench.report.aggregate import Experiment
 from mrbench.report.settings import settings
-from mrbench.report.stats import paired, smallest_p
+from mrbench.report.stats import Paired, paired
 
 
 def side_by_side(exp: Experiment, finals: dict[str, dict[int, float]]) -> pd.DataFrame:
@@ -36,31 +35,22 @@ def side_by_side(exp: Experiment, finals: dict[str, dict[int, float]]) -> pd.Dat
     return pd.DataFrame(rows)
 
 
-def comparisons(table: pd.DataFrame) -> list[str]:
-    """Per variant and paper condition: the paired mean difference of final scores with
-    its interval, on how many of the shared seeds the variant scores higher, and the
-    signed-rank test's p beside the smallest p that many seeds can give."""
-    lines = []
+def pairs(table: pd.DataFrame) -> list[tuple[str, str, int, Paired]]:
+    """Per variant and paper condition: (variant, condition, the seeds both ran, the paired
+    comparison of their final scores)."""
+    found = []
     for variant, rows in table.groupby("variant", sort=False):
         for curriculum in settings().paper_conditions:
             both = rows.dropna(subset=[curriculum])
-            if both.empty:
-                continue
-            comp = paired(both["final"].to_numpy(), both[curriculum].to_numpy())
-            lines.append(
-                f"- `{variant}` − `{curriculum}`, same seeds: {comp.difference} steps; "
-                f"higher on {comp.wins} of {len(both)} seeds; Wilcoxon signed-rank p = "
-                f"{comp.p_value:.3f} (the smallest {len(both)} seeds can give: "
-                f"{smallest_p(len(both)):.3f})"
-            )
-    return lines
+            if not both.empty:
+                comp = paired(both["final"].to_numpy(), both[curriculum].to_numpy())
+                found.append((str(variant), curriculum, len(both), comp))
+    return found
 
 
-def markdown(table: pd.DataFrame) -> list[str]:
-    """The side-by-side table (scores to 0.1 step) and its comparisons."""
-    if table.empty:
-        return []
+def shown(table: pd.DataFrame) -> pd.DataFrame:
+    """The side-by-side table with its scores to 0.1 step ("–": not run)."""
     shown = table.copy()
     for column in ["final", *settings().paper_conditions]:
         shown[column] = shown[column].map(lambda v: "–" if np.isnan(v) else f"{v:.1f}")
-    return [*stages.markdown(shown), "", *comparisons(table)]
+    return shown

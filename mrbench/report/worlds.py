@@ -18,7 +18,7 @@ import pandas as pd
 from mrbench.report import figures, measures
 from mrbench.report.aggregate import Experiment
 from mrbench.report.settings import settings
-from mrbench.report.stats import iqm, paired, smallest_p
+from mrbench.report.stats import Paired, iqm, paired
 from mrbench.report.verdicts import Verdict, verdicts
 
 # The config keys whose values tell the worlds apart (conf/world/*.yaml).
@@ -75,33 +75,38 @@ def present(experiments: dict[str, Experiment]) -> dict[str, Experiment]:
     }
 
 
-def section(
+def beside(exp: Experiment, others: dict[str, Experiment]) -> dict[str, Experiment]:
+    """The paper experiments to set beside `exp` (itself included), when `exp` is one of
+    them other than the first and another has trials; {} otherwise."""
+    found = present({**others, exp.name: exp})
+    if exp.name not in found or exp.name == settings().paper_experiments[0] or len(found) < 2:
+        return {}
+    return found
+
+
+def columns(
     exps: dict[str, Experiment], finals: dict[str, dict[str, dict[int, float]]]
-) -> list[str]:
-    """Markdown: the worlds' rules, seeds, final scores and verdicts in one table.
-    `finals`: experiment → condition → seed → final score."""
-    rows = [world(name, exp, finals[name]) for name, exp in exps.items()]
-    names = [w.name for w in rows]
-    lines = ["", "## The paper's comparison in each world (worlds.png)", ""]
-    lines += [
-        "Each column is one experiment's run of the paper's comparison, in its own world "
-        "(n seeds per cell): final scores of the paper's two conditions, and each verdict as "
-        "that experiment's own report gives it. Below the table, each condition's final "
-        "scores paired by seed across the worlds (a seed draws the same start poses and first "
-        "networks in both). Figure: Fig. 9 (left) and Fig. 6 without curriculum (right), one "
-        "line style per world.",
-        "",
-        "| | " + " | ".join(f"`{n}`" for n in names) + " |",
-        "|---" * (len(names) + 1) + "|",
-        "| rules | " + " | ".join(rules(exps[n]) for n in names) + " |",
-    ]
-    for label in dict.fromkeys(label for w in rows for label in w.finals):
-        cells = [w.finals.get(label, "–") for w in rows]
-        lines.append(f"| final score, {label} | " + " | ".join(cells) + " |")
-    for i, verdict in enumerate(rows[0].verdicts):
-        cells = [f"**{w.verdicts[i].word}**" for w in rows]
-        lines.append(f"| {verdict.claim} | " + " | ".join(cells) + " |")
-    lines += ["", "Final score: IQM over seeds with its 95 % bootstrap interval.", ""]
+) -> list[World]:
+    """Each experiment's column, in `exps`' order (`finals`: experiment → condition → seed
+    → final score)."""
+    return [world(name, exp, finals[name]) for name, exp in exps.items()]
+
+
+@dataclass(frozen=True)
+class Across:
+    """One condition's final scores in a world against the first world's, paired by seed."""
+
+    world: str
+    first: str
+    label: str
+    seeds: list[int]
+    comp: Paired
+
+
+def across(rows: list[World]) -> list[Across]:
+    """Each later world's conditions against the first world's on the seeds both ran (at
+    least 2)."""
+    found = []
     first = rows[0]
     for w in rows[1:]:
         for label, mine in w.by_seed.items():
@@ -110,17 +115,8 @@ def section(
             if len(seeds) < 2:
                 continue
             comp = paired(np.array([mine[k] for k in seeds]), np.array([theirs[k] for k in seeds]))
-            lines.append(
-                f"- `{w.name}` − `{first.name}`, {label}, seeds {', '.join(map(str, seeds))}: "
-                f"final score {comp.difference} steps, higher on {comp.wins} of {len(seeds)} "
-                f"(Wilcoxon p = {comp.p_value:.3f}; the smallest {len(seeds)} seeds can give: "
-                f"{smallest_p(len(seeds)):.3f})"
-            )
-    lines += ["", "The verdicts:", ""]
-    for w in rows:
-        for v in w.verdicts:
-            lines.append(f"- `{w.name}` {v.claim.split(' ')[0]} **{v.word}**: {v.numbers}")
-    return lines
+            found.append(Across(w.name, first.name, label, seeds, comp))
+    return found
 
 
 def figure(exps: dict[str, Experiment], out: Path) -> pd.DataFrame:
