@@ -662,7 +662,7 @@ def test_a_users_own_curriculum_is_coloured_labelled_sized_and_tested(
     # two names, and a title that runs off the figure
     import warnings
 
-    from mrbench.report import figures, summary
+    from mrbench.report import figures, stages
 
     paper = load([store])["exp"].conditions["curriculum=slow_first"]
     assert figures.alone(paper) == "slow robot"
@@ -681,7 +681,7 @@ def test_a_users_own_curriculum_is_coloured_labelled_sized_and_tested(
     assert colours[name] in figures.OTHER_COLOURS  # not None: matplotlib's blue
     assert figures.label(cond).startswith("fast_first, arena.corridor_width=1.2")
     assert figures.alone(cond) == "fast_1, fast_2"
-    assert summary._stage_lengths(exp) == [60, 100]  # 6,000 and 10,000 times 0.01
+    assert stages.stage_lengths(exp) == [60, 100]  # 6,000 and 10,000 times 0.01
     (c,) = [v for v in verdicts(exp, figures.overtake_table(exp)) if v.claim[:3] == "(c)"]
     assert c.claim == f"(c) the curriculum speeds learning up (`{name}`)"
     assert c.values["probability"] == 1.0  # 300+ against 50–220

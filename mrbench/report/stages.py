@@ -65,6 +65,14 @@ def fixed_lengths(config: dict) -> list[int | None]:
     return [s.steps if raw["steps"] else None for raw, s in zip(plan, resolved, strict=True)]
 
 
+def stage_lengths(exp: Experiment) -> list[int]:
+    """The lengths of the curricula's fixed stages as run (10,000 alone, 6,000 frozen, times
+    `curriculum.scale`): the spans of learning steps over which the conditions' learners
+    are compared."""
+    lengths = (fixed_lengths(c.trials[0].config) for c in exp.conditions.values())
+    return sorted({n for each in lengths for n in each if n})
+
+
 def learns(stage: dict, robot: str) -> bool:
     """Whether a curriculum stage (its config) trains the robot: `learning` null is all."""
     return stage["learning"] is None or robot in stage["learning"]

@@ -481,7 +481,7 @@ def _stage_section(exp: Experiment) -> list[str]:
         "",
         "### Collisions per window against each robot's own learning steps",
         "",
-        *stages.markdown(stages.own_learning(exp, _stage_lengths(exp))),
+        *stages.markdown(stages.own_learning(exp, stages.stage_lengths(exp))),
         "",
         f"### The slow robot (`{slow}`): first and last evaluation of each stage",
         "",
@@ -621,14 +621,6 @@ def _variants_section(exp: Experiment) -> list[str]:
             ]
             lines += _variant_lines(retested)
     return lines
-
-
-def _stage_lengths(exp: Experiment) -> list[int]:
-    """The lengths of the curricula's fixed stages as run (10,000 alone, 6,000 frozen, times
-    `curriculum.scale`): the spans of learning steps over which the conditions' learners
-    are compared."""
-    lengths = (stages.fixed_lengths(c.trials[0].config) for c in exp.conditions.values())
-    return sorted({n for each in lengths for n in each if n})
 
 
 def _hand_over_section(exp: Experiment, slow: str) -> list[str]:
