@@ -156,8 +156,35 @@ def write(
     paper: Experiment | None = None,
     others: dict[str, Experiment] | None = None,
 ) -> Path:
+    """summary.md, section by section in the order it reads; `overtakes` is
+    figures.overtake_table(exp), `chosen` the drawn test runs (figure or video → where
+    from), `paper` the first world's experiment a screen is set against, `others` every
+    experiment loaded (where the paper's comparison in the other worlds is found)."""
     lines = [f"# {exp.name}: summary", ""]
-    lines += ["## Trials", ""]
+    lines += _trials_section(exp)
+    lines += _assumptions_section(exp)
+    lines += _machines_section(exp)
+    lines += ["", "## Report settings (conf/report/paper.yaml)", ""]
+    lines += [f"- `{k}`: {v}" for k, v in vars(settings()).items()]
+    lines += _statistics_section(exp)
+    lines += _verdicts_section(exp, overtakes)
+    lines += _stage_section(exp)
+    if any("world=" in c.name for c in exp.conditions.values()):
+        base = paper if paper is not exp else None
+        base_finals = measures.finals_by_seed(base) if base is not None else {}
+        lines += _screen_section(exp, base, measures.finals_by_seed(exp), base_finals)
+    lines += _worlds_section(exp, others or {})
+    if chosen:
+        lines += ["", "## Drawn test runs (trajectory.png)", ""]
+        lines += [f"- {what}: {where}" for what, where in chosen.items()]
+    path = out / "summary.md"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def _trials_section(exp: Experiment) -> list[str]:
+    """What was pooled, which of the paper's seeds are missing, and what was left out."""
+    lines = ["## Trials", ""]
     for cond in exp.conditions.values():
         lines.append(
             f"- `{cond.name}` ({figures.label(cond)}): {len(cond.trials)} complete, "
@@ -173,9 +200,13 @@ def write(
                     f"- `{cond.name}`: missing seeds {', '.join(map(str, missing))} "
                     f"of the paper's 0–{settings().paper_seeds - 1}"
                 )
-    for trial, why in exp.excluded:
-        lines.append(f"- excluded `{trial}`: {why}")
-    lines += [
+    lines += [f"- excluded `{trial}`: {why}" for trial, why in exp.excluded]
+    return lines
+
+
+def _assumptions_section(exp: Experiment) -> list[str]:
+    """Our defaults where the paper is silent (SPEC §2), as the trials' configs hold them."""
+    lines = [
         "",
         "## Assumptions (SPEC §2), as read from the runs' configs",
         "",
@@ -183,8 +214,12 @@ def write(
         "|---|---|---|",
     ]
     for what, keys in ASSUMPTIONS:
-        for key in keys:
-            lines.append(f"| {what} | `{key}` | `{_values(exp, key)}` |")
+        lines += [f"| {what} | `{key}` | `{_values(exp, key)}` |" for key in keys]
+    return lines
+
+
+def _machines_section(exp: Experiment) -> list[str]:
+    """The code and packages the trials ran, and on which CPU, in which precision."""
     versions = {json.dumps(t.meta.get("versions", {}), sort_keys=True) for t in exp.trials}
     gits = [t.meta.get("git") or {} for t in exp.trials]
     commits = {
@@ -192,15 +227,15 @@ def write(
         f"{' (dirty)' if g.get('dirty') else ''}"
         for g in gits
     }
-    lines += ["", "## Versions", "", f"- git: {', '.join(sorted(commits))}"]
+    lines = ["", "## Versions", "", f"- git: {', '.join(sorted(commits))}"]
     lines += [f"- packages: {v}" for v in sorted(versions)]
     lines += ["", "## Where the trials ran", ""]
     lines += ["| trial | CPU | AVX-512 BF16 | AMX | precision | device | commit |"]
     lines += ["|---|---|---|---|---|---|---|"]
     reasons: dict[str, None] = {}
+    flag = {True: "yes", False: "no", None: "?"}
     for t in exp.trials:
         cpu = t.meta.get("cpu") or {}
-        flag = {True: "yes", False: "no", None: "?"}
         lines.append(
             f"| {t.name} | {cpu.get('model', '?')} | {flag[cpu.get('avx512_bf16')]} | "
             f"{flag[cpu.get('amx_bf16')]} | {_precision(t)} | "
@@ -209,10 +244,13 @@ def write(
         if t.meta.get("precision_reason"):
             reasons[f"{t.meta['precision']}: {t.meta['precision_reason']}"] = None
     lines += ["", *(f"- precision {r}" for r in reasons)] if reasons else []
-    lines += ["", REPRODUCES]
-    lines += ["", "## Report settings (conf/report/paper.yaml)", ""]
-    lines += [f"- `{k}`: {v}" for k, v in vars(settings()).items()]
-    lines += [
+    return [*lines, "", REPRODUCES]
+
+
+def _statistics_section(exp: Experiment) -> list[str]:
+    """Final scores, when the mean curve reaches the target, and the curriculum against
+    none on final scores: P, power, and how much of the spread is evaluation noise."""
+    lines = [
         "",
         "## Statistics",
         "",
@@ -244,7 +282,13 @@ def write(
             f"and {_percent(noise(without))} (without) of the variance of "
             "final scores between seeds: the rest is between the seeds' policies"
         )
-    lines += ["", "## Verdicts", ""]
+    return lines
+
+
+def _verdicts_section(exp: Experiment, overtakes: pd.DataFrame) -> list[str]:
+    """Each verdict object as it reads: the word and its numbers, the paper's words, the
+    criterion; for the confirmatory plan's experiment, where its own verdicts are."""
+    lines = ["", "## Verdicts", ""]
     lines += ["Each verdict tests the paper's own words by the criterion printed beside it.", ""]
     if exp.name == (plan := confirm.plan()).experiment:
         lines += [
@@ -260,18 +304,7 @@ def write(
         lines.append(f"- {verdict.claim}: **{verdict.word}**: {verdict.numbers}")
         lines.append(f"  - the paper: {verdict.paper}")
         lines.append(f"  - criterion: {verdict.criterion}")
-    lines += _stage_section(exp)
-    if any("world=" in c.name for c in exp.conditions.values()):
-        base = paper if paper is not exp else None
-        base_finals = measures.finals_by_seed(base) if base is not None else {}
-        lines += _screen_section(exp, base, measures.finals_by_seed(exp), base_finals)
-    lines += _worlds_section(exp, others or {})
-    if chosen:
-        lines += ["", "## Drawn test runs (trajectory.png)", ""]
-        lines += [f"- {what}: {where}" for what, where in chosen.items()]
-    path = out / "summary.md"
-    path.write_text("\n".join(lines) + "\n")
-    return path
+    return lines
 
 
 def waiting(exp: Experiment, out: Path, done: int, total: int) -> Path:
