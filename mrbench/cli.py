@@ -121,8 +121,8 @@ def report(
         if not exp.conditions:
             typer.echo(f"{name}: no complete trial, skipped", err=True)
             continue
-        paper = experiments.get(settings().paper_experiments[0])  # a screen's first world
-        for path in write_report(exp, out / name, paper, experiments):
+        first_world = experiments.get(settings().paper_experiments[0])  # a screen's baseline
+        for path in write_report(exp, out / name, first_world, experiments):
             typer.echo(str(path))
 
 

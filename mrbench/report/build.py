@@ -65,7 +65,10 @@ OWN_STEMS: Final = frozenset(
 
 
 def _draw_and_write(
-    exp: Experiment, tmp: Path, paper: Experiment | None, others: dict[str, Experiment] | None
+    exp: Experiment,
+    tmp: Path,
+    first_world: Experiment | None,
+    others: dict[str, Experiment] | None,
 ) -> None:
     """The figures and summary.md of one experiment into `tmp`."""
     without = exp.without_curriculum()
@@ -77,19 +80,20 @@ def _draw_and_write(
     chosen |= _video(exp, tmp)
     if beside := worlds.beside(exp, others or {}):
         worlds.figure(beside, tmp)
-    summary.write(exp, tmp, over, chosen, paper, others)
+    summary.write(exp, tmp, over, chosen, first_world, others)
 
 
 def report(
     exp: Experiment,
     out: Path,
-    paper: Experiment | None = None,
+    first_world: Experiment | None = None,
     others: dict[str, Experiment] | None = None,
 ) -> list[Path]:
     """Every file of one experiment's report into `out`, whole or not at all: written into
-    a temporary folder beside it, then moved in; `paper`, the paper experiment's trials,
-    is the first-world baseline of a screen of the world's readings; `others`, every
-    experiment loaded, where the paper's comparison in another world is looked up."""
+    a temporary folder beside it, then moved in; `first_world`, the first paper
+    experiment's trials, is the baseline a screen of the world's readings is set against;
+    `others`, every experiment loaded, where the paper's comparison in another world is
+    looked up."""
     out.parent.mkdir(parents=True, exist_ok=True)
     _clear_stopped(out)
     tmp = Path(
@@ -101,7 +105,7 @@ def report(
         if planned and done < total:  # the plan's stopping rule: no look at its seeds before
             summary.waiting(exp, tmp, done, total)
         else:
-            _draw_and_write(exp, tmp, paper, others)
+            _draw_and_write(exp, tmp, first_world, others)
         if planned or exp.name in settings().paper_experiments:
             confirm.write(exp, tmp)
         if planned:

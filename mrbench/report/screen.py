@@ -48,17 +48,17 @@ class Reading:
     counterclockwise: Paired | None  # the same for the counterclockwise windows' share
 
 
-def baseline(paper: Experiment | None) -> Condition | None:
+def baseline(first_world: Experiment | None) -> Condition | None:
     """The first world's no-curriculum trials the readings are set against."""
-    return paper.without_curriculum() if paper is not None else None
+    return first_world.without_curriculum() if first_world is not None else None
 
 
 def table(
-    screen: Experiment, paper: Experiment | None, finals: Finals, paper_finals: Finals
+    screen: Experiment, first_world: Experiment | None, finals: Finals, first_finals: Finals
 ) -> tuple[pd.DataFrame, list[Reading]]:
     """One row per reading and one for the first world on the seeds they share, and each
     reading's comparison with the first world."""
-    base = baseline(paper)
+    base = baseline(first_world)
     rows, readings = [], []
     for cond in screen.conditions.values():
         reading = ",".join(p for p in cond.name.split(",") if not p.startswith("curriculum="))
@@ -66,7 +66,7 @@ def table(
         if not seeds:
             continue
         if base is not None:
-            theirs = paper_finals[base.name]
+            theirs = first_finals[base.name]
             rows.append(_row(f"first world (seeds of {reading})", base, seeds, theirs))
         mine = finals[cond.name]
         rows.append(_row(reading, cond, seeds, mine))

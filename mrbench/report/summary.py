@@ -153,12 +153,12 @@ def write(
     out: Path,
     overtakes: pd.DataFrame,
     chosen: dict[str, str],
-    paper: Experiment | None = None,
+    first_world: Experiment | None = None,
     others: dict[str, Experiment] | None = None,
 ) -> Path:
     """summary.md, section by section in the order it reads; `overtakes` is
     figures.overtake_table(exp), `chosen` the drawn test runs (figure or video → where
-    from), `paper` the first world's experiment a screen is set against, `others` every
+    from), `first_world` the first world's experiment a screen is set against, `others` every
     experiment loaded (where the paper's comparison in the other worlds is found)."""
     lines = [f"# {exp.name}: summary", ""]
     lines += _trials_section(exp)
@@ -170,7 +170,7 @@ def write(
     lines += _verdicts_section(exp, overtakes)
     lines += _stage_section(exp)
     if any("world=" in c.name for c in exp.conditions.values()):
-        base = paper if paper is not exp else None
+        base = first_world if first_world is not exp else None
         base_finals = measures.finals_by_seed(base) if base is not None else {}
         lines += _screen_section(exp, base, measures.finals_by_seed(exp), base_finals)
     lines += _worlds_section(exp, others or {})
@@ -329,16 +329,19 @@ def _paired_scores(comp: Paired, n: int) -> str:
 
 
 def _screen_section(
-    exp: Experiment, paper: Experiment | None, finals: screen.Finals, paper_finals: screen.Finals
+    exp: Experiment,
+    first_world: Experiment | None,
+    finals: screen.Finals,
+    first_finals: screen.Finals,
 ) -> list[str]:
     """Each reading of the world against the first world (screen.py)."""
-    shown, readings = screen.table(exp, paper, finals, paper_finals)
+    shown, readings = screen.table(exp, first_world, finals, first_finals)
     if shown.empty:
         return []
-    base = screen.baseline(paper)
+    base = screen.baseline(first_world)
     where = (
-        f"the first world's `{base.name}` trials of `{paper.name}` on the same seeds"
-        if paper is not None and base is not None
+        f"the first world's `{base.name}` trials of `{first_world.name}` on the same seeds"
+        if first_world is not None and base is not None
         else "no first-world baseline (report it beside the paper experiment's trials)"
     )
     lines = [
