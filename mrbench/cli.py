@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import os
 import signal
 import sys
@@ -254,10 +253,6 @@ def retest(
         raise typer.Exit(1)
 
 
-def _interrupted(signum: int, frame: object) -> None:
-    raise KeyboardInterrupt
-
-
 @app.command()
 def view(
     run_dir: Annotated[
@@ -278,140 +273,14 @@ def view(
     web_port: Annotated[int, typer.Option(help="--web: the web viewer's (HTTP) port")] = 9090,
 ) -> None:
     """Open a trial's recording in the rerun viewer, laid out for it (analytics off)."""
-    import subprocess
-    import tempfile
-    from urllib.parse import quote
+    from mrbench.view.viewer import ViewerError, show
 
-    import yaml
-
-    from mrbench.store.runs import RECORDING
-
-    recording = run_dir / RECORDING
-    config = run_dir / "config.yaml"
-    if not config.is_file():
-        raise fail(f"RUN_DIR {run_dir}: no config.yaml (not a trial folder of `mrbench run`)")
-    for name, value in (("--port", port), ("--web-port", web_port)):
-        if not 1 <= value <= 65535:
-            raise fail(f"{name}={value} is not allowed: a TCP port in [1, 65535]")
-    if not recording.is_file():
-        raise fail(f"RUN_DIR {run_dir}: no {RECORDING}: {_why_no_recording(run_dir)}")
-    agents = list(yaml.safe_load(config.read_text())["robots"]["agents"])
-    from mrbench.view.record import (  # rerun: only now
-        disable_analytics,
-        longest_traced_run,
-        rerun_command,
-        save_blueprint,
-    )
-
-    with tempfile.TemporaryDirectory() as tmp:
-        layout = save_blueprint(Path(tmp) / "mrbench.rbl", agents, longest_traced_run(run_dir))
-        if save is not None:
-            if save.suffix != ".rrd":
-                raise fail(f"--save {save}: must end in .rrd")
-            save.parent.mkdir(parents=True, exist_ok=True)
-            command = [
-                rerun_command(),
-                "rrd",
-                "merge",
-                str(recording),
-                str(layout),
-                "-o",
-                str(save),
-            ]
-            subprocess.run(command, check=True, capture_output=True)
-            typer.echo(str(save))
-            return
-        disable_analytics()
-        if not web:
-            if sys.platform == "linux" and not (
-                os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
-            ):
-                raise fail(
-                    "no display (DISPLAY and WAYLAND_DISPLAY are unset): add --web to serve "
-                    "the viewer to a browser, or --save FILE.rrd to open it elsewhere"
-                )
-            # loopback only: rerun's own default is every interface
-            native = [rerun_command(), "--bind", "127.0.0.1", "--port", str(port)]
-            code = subprocess.run([*native, str(recording), str(layout)]).returncode
-            if code:
-                raise typer.Exit(code)
-            return
-        for name, value in (("--port", port), ("--web-port", web_port)):
-            if not _free(host, value):
-                raise fail(
-                    f"{name}={value}: the address {host}:{value} is in use (another viewer?); "
-                    f"choose another with {name}"
-                )
-        command = [rerun_command(), "--web-viewer", "--bind", host, "--port", str(port)]
-        command += ["--web-viewer-port", str(web_port), str(recording), str(layout)]
-        shown = "localhost" if host in ("127.0.0.1", "0.0.0.0", "::") else host
-        source = quote(f"rerun+http://{shown}:{port}/proxy", safe="")
-        typer.echo(
-            f"mrbench: the recording is at http://{shown}:{web_port}/?url={source} "
-            f"(listening on {host}; Ctrl-C stops it)",
-            err=True,
-        )
-        log = Path(tmp) / "rerun.log"
-        with open(log, "w") as out:
-            # its own process group: rerun's Python launcher starts the viewer as a child
-            viewer = subprocess.Popen(command, stdout=out, stderr=out, start_new_session=True)
-            signal.signal(signal.SIGTERM, _interrupted)  # stopped either way: the viewer too
-            try:
-                code = viewer.wait()
-            except KeyboardInterrupt:
-                os.killpg(viewer.pid, signal.SIGTERM)
-                viewer.wait(timeout=30)
-                return
-        if code:
-            tail = log.read_text().strip().splitlines()[-1:] or ["(no output)"]
-            raise fail(f"the rerun viewer stopped (exit {code}): {tail[0]}")
-
-
-def _free(host: str, port: int) -> bool:
-    """Whether a TCP server could listen on host:port now."""
-    import socket
-
-    family = socket.AF_INET6 if ":" in host else socket.AF_INET
-    with socket.socket(family, socket.SOCK_STREAM) as probe:
-        try:
-            probe.bind((host, port))
-        except OSError:
-            return False
-    return True
-
-
-def _why_no_recording(run_dir: Path) -> str:
-    """Why a trial folder holds no recording.rrd, from what it does hold."""
-    import yaml
-
-    from mrbench.store.runs import TrialFolder
-
-    if (run_dir / "recording.parts").is_dir():
-        if TrialFolder(run_dir).live():
-            return "the trial is still running; its recording is put together when it completes"
-        return (
-            "the trial stopped before it finished, and its recording is put together when it "
-            "completes (`mrbench run` with the same overrides resumes it)"
-        )
     try:
-        status = json.loads((run_dir / "meta.json").read_text()).get("status")
-    except (OSError, ValueError):
-        return "the trial has not started"
-    if status != "complete":
-        return f"the trial is {status}"
-    if not (run_dir / ".lock").exists():  # trained elsewhere: `mrbench archive` copied it
-        return (
-            "an archived trial: the archive keeps no recording (`mrbench video` draws its "
-            "traced test runs)"
-        )
-    overrides = run_dir / "overrides.yaml"
-    given = yaml.safe_load(overrides.read_text()) if overrides.is_file() else []
-    if any(str(o).replace(" ", "") == "run.record_every=0" for o in given or []):
-        return "its run recorded nothing (run.record_every=0)"
-    return (
-        "the trial recorded, and its recording.rrd is gone (removed or not copied): "
-        "`mrbench run` with the same overrides and run.fresh=true records it again"
-    )
+        code = show(run_dir, web, save, host, port, web_port)
+    except (ConfigError, ViewerError) as err:
+        raise fail(str(err)) from None
+    if code:
+        raise typer.Exit(code)
 
 
 @app.command()

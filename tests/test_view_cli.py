@@ -48,3 +48,22 @@ def test_a_deleted_recording_is_not_called_an_empty_one(tiny_runs: Path, tmp_pat
     shutil.copytree(_trial(tiny_runs), folder)
     (folder / "recording.rrd").unlink()
     _one_line(_view(str(folder)), "its recording.rrd is gone")
+
+
+def test_a_port_a_viewer_left_a_moment_ago_is_free_and_a_listened_one_is_not() -> None:
+    """The server side of a closed connection waits in TIME_WAIT on the port; rerun binds
+    it regardless. Fails with a probe that does not reuse the address (a second
+    `mrbench view --web` right after the first was refused)."""
+    from mrbench.view.viewer import free
+
+    with socket.socket() as server:
+        server.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        server.bind(("127.0.0.1", 0))
+        server.listen()
+        port = server.getsockname()[1]
+        assert not free("127.0.0.1", port)
+        client = socket.create_connection(("127.0.0.1", port))
+        accepted, _ = server.accept()
+        accepted.close()  # the server closes first: its side of the port waits in TIME_WAIT
+        client.close()
+    assert free("127.0.0.1", port)

@@ -576,3 +576,9 @@
   new: '            kinds = ("wall",)'
   tests:
   - tests/test_report.py::test_the_stage_table_credits_each_end_to_the_robots_that_made_it
+- name: the viewer's port probe counts a port in TIME_WAIT as taken
+  path: mrbench/view/viewer.py
+  old: '        probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)'
+  new: '        pass'
+  tests:
+  - tests/test_view_cli.py::test_a_port_a_viewer_left_a_moment_ago_is_free_and_a_listened_one_is_not
