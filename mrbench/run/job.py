@@ -158,6 +158,33 @@ def _probe(cfg: DictConfig, meta: dict[str, Any], precision: str) -> PeakProbe |
     return probe
 
 
+def _hook(cfg: DictConfig, folder: TrialFolder, state: dict | None, total: int) -> StoreHook:
+    """What the loop reports to as it runs: the progress line, the recording (resumed
+    where the checkpoint left it) and the matmul peak probe, in the precision chosen here."""
+    name = folder.path.relative_to(cfg.run.dir).as_posix()
+    start = (state or {}).get("env_step", 0)
+    precision, reason = choose_precision(str(cfg.agent.precision), str(cfg.device), cpu_info())
+    stop = cfg.run.stop_at
+    progress = Progress(
+        name,
+        total if stop is None else min(total, stop),
+        float(cfg.run.progress_every),
+        start,
+        trial_lib.update_schedule(cfg),
+        trial_lib.evaluation_steps(cfg),
+        f"precision {precision} ({reason})",
+    )
+    recorder = None
+    if cfg.run.record_every:
+        trial_id = str(uuid.uuid5(uuid.NAMESPACE_URL, f"mrbench/{name}"))  # resume: same
+        recorder = Recorder(folder.path, cfg, trial_id)
+        recorder.start(start)
+    probe = _probe(cfg, folder.meta() if state else {}, precision)
+    hook = StoreHook(folder, cfg, progress, recorder, probe)
+    hook.saved_at = start
+    return hook
+
+
 def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
     """Run (or skip, or resume) the trial of `cfg` in its folder; never raises for the
     trial's own failure: the result says `complete`, `skipped`, `busy`, `failed` or `refused`."""
@@ -180,32 +207,10 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
             state = folder.load_checkpoint(warn=_warn)
             total = trial_lib.total_steps(cfg)
             folder.start_meta(cfg, total)
-            name = folder.path.relative_to(cfg.run.dir).as_posix()
             hook: StoreHook | None = None
             previous: dict = {}
             try:  # any error from here on, before the loop or in it, fails the trial
-                precision, reason = choose_precision(
-                    str(cfg.agent.precision), str(cfg.device), cpu_info()
-                )
-                progress = Progress(
-                    name,
-                    total if stop is None else min(total, stop),
-                    float(cfg.run.progress_every),
-                    (state or {}).get("env_step", 0),
-                    trial_lib.update_schedule(cfg),
-                    trial_lib.evaluation_steps(cfg),
-                    f"precision {precision} ({reason})",
-                )
-                recorder = None
-                if cfg.run.record_every:
-                    trial_id = str(
-                        uuid.uuid5(uuid.NAMESPACE_URL, f"mrbench/{name}")
-                    )  # resume: same
-                    recorder = Recorder(folder.path, cfg, trial_id)
-                    recorder.start((state or {}).get("env_step", 0))
-                probe = _probe(cfg, folder.meta() if state else {}, precision)
-                hook = StoreHook(folder, cfg, progress, recorder, probe)
-                hook.saved_at = (state or {}).get("env_step", 0)
+                hook = _hook(cfg, folder, state, total)
                 main_thread = threading.current_thread() is threading.main_thread()
                 signums = (signal.SIGTERM, signal.SIGINT) if main_thread else ()
                 previous = handle(signums, hook.interrupt)
@@ -233,8 +238,8 @@ def execute(cfg: DictConfig, overrides: list[str]) -> dict[str, Any]:
                     signal.signal(signum, handler)
             folder.write_tables(outcome.train.to_dict("records"), outcome.evals.to_dict("records"))
             folder.finish(outcome.learners)
-            if recorder is not None:
-                recorder.finish()
+            if hook.recorder is not None:
+                hook.recorder.finish()
             folder.write_meta(status="complete", ended=now(), steps_done=total, **hook.peaks())
             if hook.interrupt.signum is not None:  # it came after the last step: stop the run
                 leave_if_a_worker(hook.interrupt.signum)
