@@ -39,6 +39,14 @@ def band(values: list[float]) -> str:
     return f"{mean:.1f} [{low:.1f}, {high:.1f}]"
 
 
+def _pooled(
+    key: dict[str, object], seeds: list[dict[str, float]], **after_n: object
+) -> dict[str, object]:
+    """One row of a stage table: `key`, the seeds counted (n), `after_n`, then each of the
+    seeds' values banded over them (every seed's dict has the same keys, in column order)."""
+    return {**key, "n": len(seeds), **after_n} | {k: band([v[k] for v in seeds]) for k in seeds[0]}
+
+
 def _column(df: pd.DataFrame, name: str, fill: object = np.nan) -> pd.Series:
     """A column of a trial's table, or `fill` where the table has none (older runs)."""
     return df[name] if name in df else pd.Series(fill, index=df.index)
@@ -136,24 +144,22 @@ def test_run_table(exp: Experiment) -> pd.DataFrame:
     for cond in exp.conditions.values():
         agents = list(cond.trials[0].config["robots"]["agents"])
         for stage in _stages(cond):
-            per_seed: dict[str, list[float]] = {"steps": [], "evals": []}
+            seeds, evals = [], []
             for t in cond.trials:
                 ev = t.evals[t.evals["stage"] == stage]
                 if ev.empty:
                     continue
                 values = stage_values(t)
-                per_seed["steps"].append(values[f"stage {stage}: mean test-run steps"])
-                per_seed["evals"].append(ev["eval"].nunique())
+                seed = {"steps": values[f"stage {stage}: mean test-run steps"]}
                 for a, kind in itertools.product(agents, ("wall", "robot")):
-                    share = values.get(f"stage {stage}: {a} ended by {kind} %", 0.0)
-                    per_seed.setdefault(f"{a} ({kind}) %", []).append(share)
-                per_seed.setdefault("lasted %", []).append(values[f"stage {stage}: lasted %"])
-            if not per_seed["steps"]:
-                continue
-            row = {"condition": cond.name, "stage": stage, "n": len(per_seed["steps"])}
-            row["evaluations"] = f"{np.mean(per_seed.pop('evals')):.0f}"
-            row |= {k: band(v) for k, v in per_seed.items()}
-            rows.append(row)
+                    seed[f"{a} ({kind}) %"] = values.get(
+                        f"stage {stage}: {a} ended by {kind} %", 0.0
+                    )
+                seeds.append(seed | {"lasted %": values[f"stage {stage}: lasted %"]})
+                evals.append(ev["eval"].nunique())
+            if seeds:
+                key = {"condition": cond.name, "stage": stage}
+                rows.append(_pooled(key, seeds, evaluations=f"{np.mean(evals):.0f}"))
     return pd.DataFrame(rows)
 
 
@@ -167,71 +173,63 @@ def training(exp: Experiment) -> pd.DataFrame:
         agents = list(cond.trials[0].config["robots"]["agents"])
         for stage in _stages(cond):
             for a in agents:
-                wall, robot, made, eps, against = [], [], [], [], []
+                seeds, eps, windows = [], [], 0
                 for t in cond.trials:
                     tr = t.train[t.train["stage"] == stage]
                     tr = tr[_present(tr, a)]
                     if tr.empty:
                         continue
-                    wall.append(_column(tr, f"wall_{a}").mean())
-                    robot.append(_column(tr, f"robot_{a}").mean())
-                    made.append(_column(tr, f"made_{a}").mean())  # NaN: not counted then
-                    eps.append(_column(tr, f"epsilon_{a}").mean())
                     progress = _column(tr, f"progress_{a}")
-                    against.append(np.nan if progress.isna().all() else 100 * (progress < 0).mean())
-                if wall:
-                    rows.append(
+                    seeds.append(
                         {
-                            "condition": cond.name,
-                            "stage": stage,
-                            "robot": a,
-                            "n": len(wall),
-                            "windows": len(tr),
-                            "wall / window": band(wall),
-                            "robot / window": band(robot),
-                            "made / window": band(made),
-                            "against s %": band(against),
-                            "mean ε": f"{np.mean(eps):.3f}"
-                            if _learning(cond, stage, a)
-                            else "0 (frozen)",
+                            "wall / window": _column(tr, f"wall_{a}").mean(),
+                            "robot / window": _column(tr, f"robot_{a}").mean(),
+                            "made / window": _column(tr, f"made_{a}").mean(),  # NaN: not counted
+                            "against s %": np.nan
+                            if progress.isna().all()
+                            else 100 * (progress < 0).mean(),
                         }
+                    )
+                    eps.append(_column(tr, f"epsilon_{a}").mean())
+                    windows = len(tr)
+                if seeds:
+                    key = {"condition": cond.name, "stage": stage, "robot": a}
+                    row = _pooled(key, seeds, windows=windows)
+                    learning = _learning(cond, stage, a)
+                    rows.append(
+                        row | {"mean ε": f"{np.mean(eps):.3f}" if learning else "0 (frozen)"}
                     )
     return pd.DataFrame(rows)
 
 
 def slow_skill(exp: Experiment, slow: str) -> pd.DataFrame:
     """The slow robot's greedy skill over the curriculum, per evaluation group: test-run
-    steps, the share of test runs it ended, and its distance per test-run step (m)."""
+    steps, the share of test runs it ended, and its distance per test-run step (mm)."""
     rows = []
     for cond in exp.conditions.values():
         if slow not in cond.trials[0].config["robots"]["agents"]:
             continue
         for stage in _stages(cond):
             for part in ("first", "last"):
-                steps, ended, speed = [], [], []
+                seeds = []
                 for t in cond.trials:
                     ev = t.evals[t.evals["stage"] == stage]
                     if ev.empty:
                         continue
                     k = ev["eval"].min() if part == "first" else ev["eval"].max()
                     ev = ev[ev["eval"] == k]
-                    steps.append(ev["steps"].mean())
                     by = _column(ev, "ended_by", "").fillna("").astype(str)
-                    ended.append(100 * (by == slow).mean())
-                    distance = _column(ev, f"distance_{slow}")
-                    speed.append((distance / ev["steps"].clip(lower=1)).mean())
-                if steps:
-                    rows.append(
+                    speed = _column(ev, f"distance_{slow}") / ev["steps"].clip(lower=1)
+                    seeds.append(
                         {
-                            "condition": cond.name,
-                            "stage": stage,
-                            "evaluation": f"{part} of stage",
-                            "n": len(steps),
-                            "test-run steps": band(steps),
-                            f"ended by {slow} %": band(ended),
-                            f"{slow} mm / step": band([1000 * s for s in speed]),
+                            "test-run steps": ev["steps"].mean(),
+                            f"ended by {slow} %": 100 * (by == slow).mean(),
+                            f"{slow} mm / step": 1000 * speed.mean(),
                         }
                     )
+                if seeds:
+                    key = {"condition": cond.name, "stage": stage}
+                    rows.append(_pooled(key | {"evaluation": f"{part} of stage"}, seeds))
     return pd.DataFrame(rows)
 
 
@@ -289,23 +287,19 @@ def own_learning(exp: Experiment, spans: list[int]) -> pd.DataFrame:
     for cond in exp.conditions.values():
         for a in cond.trials[0].config["robots"]["agents"]:
             for span in [*spans, None]:
-                wall, robot = [], []
-                for t in cond.trials:
-                    tr = own_windows(cond, t, a, span)
-                    if not tr.empty:
-                        wall.append(_column(tr, f"wall_{a}").mean())
-                        robot.append(_column(tr, f"robot_{a}").mean())
-                if wall:
-                    rows.append(
-                        {
-                            "condition": cond.name,
-                            "robot": a,
-                            "its learning steps": "all" if span is None else f"first {span:,}",
-                            "n": len(wall),
-                            "wall / window": band(wall),
-                            "robot / window": band(robot),
-                        }
-                    )
+                learned = (own_windows(cond, t, a, span) for t in cond.trials)
+                seeds = [
+                    {
+                        "wall / window": _column(tr, f"wall_{a}").mean(),
+                        "robot / window": _column(tr, f"robot_{a}").mean(),
+                    }
+                    for tr in learned
+                    if not tr.empty
+                ]
+                if seeds:
+                    steps = "all" if span is None else f"first {span:,}"
+                    key = {"condition": cond.name, "robot": a, "its learning steps": steps}
+                    rows.append(_pooled(key, seeds))
     return pd.DataFrame(rows)
 
 
