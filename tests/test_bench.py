@@ -317,3 +317,22 @@ def test_the_update_in_the_loop_is_counted_per_robot_and_round(
     assert got["in_loop_ms"] == pytest.approx(2.0) and got["alone_ms"] == pytest.approx(1.0)
     assert got["ratio"] == pytest.approx(2.0) and got["rounds"] == 3
     assert len(seen) == (3 + 1) * 2 * 2  # a warm-up round, then 3, of 2 steps and 2 alone
+
+
+def test_the_terminal_view_shows_a_whole_bench_result() -> None:
+    """The fast half of test_bench_writes_every_key: the table `mrbench bench` prints, on
+    the newest bench result committed with every key. Fails with a line that reads a key
+    the bench no longer writes, or with the projection left out."""
+    from mrbench.bench.table import table
+
+    root = Path(__file__).resolve().parents[1] / "reports" / "dev"
+    results = json.loads((root / "bench_epyc-avx2_2026-12-18_third.json").read_text())
+    assert set(results) >= KEYS  # a whole result, as the bench writes it now
+    lines = table(results).splitlines()
+    assert lines[0].startswith(f"cpu: {results['cpu']['model']} (AMX bf16: False")
+    hours = results["projected_full_experiment_s"] / 3600
+    assert f"projected_full_experiment_s: 19608 ({hours:.1f} h)" in lines
+    assert hours == pytest.approx(5.45, abs=0.01)  # 19,608 s
+    assert sum(line.startswith("projected trial (") for line in lines) == len(
+        results["projected_trial_s"]
+    )

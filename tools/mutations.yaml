@@ -582,3 +582,9 @@
   new: '        pass'
   tests:
   - tests/test_view_cli.py::test_a_port_a_viewer_left_a_moment_ago_is_free_and_a_listened_one_is_not
+- name: the bench's table prints the projected experiment under another name
+  path: mrbench/bench/table.py
+  old: '        f"projected_full_experiment_s: {results[''projected_full_experiment_s'']:.0f} "'
+  new: '        f"projected: {results[''projected_full_experiment_s'']:.0f} "'
+  tests:
+  - tests/test_bench.py::test_the_terminal_view_shows_a_whole_bench_result
