@@ -159,8 +159,9 @@ def _difference(with_c: dict[int, float], without: dict[int, float]) -> str:
 
 
 @dataclass(frozen=True)
-class World:
-    """One experiment with both paper conditions and a curriculum with fixed stages."""
+class Conditions:
+    """One experiment's two paper conditions, and its robots' spans (a curriculum with
+    fixed stages)."""
 
     exp: Experiment
     robots: Robots
@@ -168,7 +169,7 @@ class World:
     with_c: Condition
 
 
-def usable(exps: dict[str, Experiment]) -> dict[str, World]:
+def usable(exps: dict[str, Experiment]) -> dict[str, Conditions]:
     """The experiments whose reasons for (c) can be read, by name."""
     found = {}
     for name, exp in exps.items():
@@ -176,11 +177,11 @@ def usable(exps: dict[str, Experiment]) -> dict[str, World]:
         without = exp.paper(settings().paper_conditions[0])
         with_c = exp.paper(settings().paper_conditions[1])
         if spans is not None and without is not None and with_c is not None:
-            found[name] = World(exp, spans, without, with_c)
+            found[name] = Conditions(exp, spans, without, with_c)
     return found
 
 
-def table(worlds: dict[str, World]) -> pd.DataFrame:
+def table(worlds: dict[str, Conditions]) -> pd.DataFrame:
     """One row per measure and world, with and without curriculum, paired by seed."""
     rows = []
     for measure in MEASURES:
@@ -201,7 +202,7 @@ def table(worlds: dict[str, World]) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def rho(world: World, finals: dict[str, dict[int, float]]) -> str:
+def rho(world: Conditions, finals: dict[str, dict[int, float]]) -> str:
     """Spearman ρ between the score of the network the slow robot is frozen with and the
     trial's final score, over the seeds of the world's curriculum condition (`finals`:
     condition → seed → final score)."""

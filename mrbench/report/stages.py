@@ -303,6 +303,14 @@ def own_learning(exp: Experiment, spans: list[int]) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def axis_edges(exp: Experiment) -> list[int]:
+    """`by_axis`' bin edges: training cut in quarters of its last evaluated step, each on
+    an evaluation step (`train.eval_every`)."""
+    last = max(int(t.evals["env_step"].max()) for t in exp.trials)
+    every = int(exp.trials[0].config["train"]["eval_every"])
+    return sorted({every * round(last * i / 4 / every) for i in range(5)} | {last})
+
+
 def by_axis(exp: Experiment, edges: list[int]) -> pd.DataFrame:
     """Mean test-run steps of the three-robot evaluations in bins of each step axis: what
     Fig. 9 credits the curriculum with when its solo stage counts (env_step) or not."""

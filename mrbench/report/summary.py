@@ -496,9 +496,6 @@ def _stage_section(exp: Experiment) -> list[str]:
     """The curriculum examined stage by stage (mrbench/report/stages.py)."""
     agents = exp.trials[0].config["robots"]["agents"]
     slow = stages.by_speed(agents)[0]
-    last = max(int(t.evals["env_step"].max()) for t in exp.trials)
-    every = int(exp.trials[0].config["train"]["eval_every"])
-    edges = sorted({every * round(last * i / 4 / every) for i in range(5)} | {last})
     return [
         "",
         "## The curriculum, stage by stage",
@@ -525,7 +522,7 @@ def _stage_section(exp: Experiment) -> list[str]:
         "",
         "### What each step axis of Fig. 9 credits: mean test-run steps (three robots) by bin",
         "",
-        *stages.markdown(stages.by_axis(exp, edges)),
+        *stages.markdown(stages.by_axis(exp, stages.axis_edges(exp))),
         *_hand_over_section(exp, slow),
         *_direction_section(exp),
         *_retest_section(exp),

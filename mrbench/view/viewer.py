@@ -110,7 +110,7 @@ def show(run_dir: Path, web: bool, save: Path | None, host: str, port: int, web_
             save.parent.mkdir(parents=True, exist_ok=True)
             command = [rerun_command(), "rrd", "merge", str(recording), str(layout)]
             subprocess.run([*command, "-o", str(save)], check=True, capture_output=True)
-            print(str(save))
+            print(save)
             return 0
         disable_analytics()
         if not web:
