@@ -13,6 +13,7 @@ from mrbench.report.stats import (
     iqm,
     prob_improvement,
     seeds_needed,
+    sized,
 )
 
 
@@ -42,6 +43,17 @@ def test_the_detectable_difference_and_the_seeds_needed_by_hand() -> None:
     assert seeds_needed(x, y, 1.0, 0.05, 0.8) == math.ceil(z**2 * 4)  # 31.4 → 32
     assert seeds_needed(x, y, 0.0, 0.05, 0.8) == math.inf
     assert math.isnan(detectable_difference(x[:1], y, 0.05, 0.8))
+
+
+def test_the_power_line_sizes_the_measured_difference_on_both_samples() -> None:
+    x, y = np.array([0.0, 2.0, 4.0]), np.array([1.0, 3.0])  # sd 2 and √2; means 2 and 2
+    found = sized(x, y, 0.05, 0.8)
+    assert found is not None and found.n == (3, 2) and found.difference == 0.0
+    assert found.sd == pytest.approx((2.0, math.sqrt(2.0)))
+    assert found.detectable == pytest.approx((1.959964 + 0.841621) * math.sqrt(4 / 3 + 2 / 2))
+    assert found.needed == math.inf  # no difference: no number of seeds finds it
+    assert sized(x - 1.0, y, 0.05, 0.8).difference == -1.0  # mean(x) − mean(y), not |…|
+    assert sized(x[:1], y, 0.05, 0.8) is None  # one seed: no spread
 
 
 def test_the_paired_difference_is_the_mean_of_per_seed_differences() -> None:

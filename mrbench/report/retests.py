@@ -4,12 +4,23 @@ round the ring its robots drove at the end of training (`stages.direction_groups
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import pandas as pd
 
 from mrbench.report import stages
 from mrbench.report.aggregate import Experiment, TrialData
-from mrbench.report.stats import paired_difference
+from mrbench.report.settings import settings
+from mrbench.report.stats import (
+    Comparison,
+    Estimate,
+    Paired,
+    iqm,
+    paired,
+    paired_difference,
+    prob_improvement,
+)
 from mrbench.sim.arena import HEADINGS
 from mrbench.store.runs import AS_RUN, retest_name
 
@@ -94,3 +105,34 @@ def readings(exp: Experiment) -> dict[str, dict[str, dict[int, float]]]:
     """The two readings of the final networks the report compares conditions on: as run,
     and each trial tested the way round its robots drove at the end (`matched`)."""
     return {AS_RUN_READING: matched(exp, turn=False), WAY_ROUND_READING: matched(exp)}
+
+
+@dataclass(frozen=True)
+class Reading:
+    """The paper's two conditions on one reading of the final networks: each one's IQM,
+    P(curriculum higher) over all their trials, and the paired comparison on the seeds both
+    ran."""
+
+    with_c: Estimate
+    without: Estimate
+    comp: Comparison
+    same: Paired
+    n: int  # the seeds both ran
+
+
+def compared(exp: Experiment) -> dict[str, Reading] | None:
+    """reading → `Reading`, for each reading under which both of the paper's conditions
+    have at least 2 trials; None where the experiment lacks one of them."""
+    papers = [exp.paper(c) for c in settings().paper_conditions]  # (without, with)
+    if any(cond is None for cond in papers):
+        return None
+    found = {}
+    for reading, scores in readings(exp).items():
+        without, with_c = (scores.get(cond.name, {}) for cond in papers)
+        if min(len(with_c), len(without)) < 2:
+            continue
+        x, y = np.array(list(with_c.values())), np.array(list(without.values()))
+        shared = sorted(set(with_c) & set(without))
+        same = paired(*(np.array([c[s] for s in shared]) for c in (with_c, without)))
+        found[reading] = Reading(iqm(x), iqm(y), prob_improvement(x, y), same, len(shared))
+    return found

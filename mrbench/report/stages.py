@@ -23,7 +23,7 @@ from scipy.stats import spearmanr
 from mrbench.config import curriculum
 from mrbench.report.aggregate import Condition, Experiment, TrialData
 from mrbench.report.settings import settings
-from mrbench.report.stats import mean_band
+from mrbench.report.stats import Comparison, mean_band, prob_improvement
 from mrbench.sim.arena import Arena
 from mrbench.store.runs import traced
 
@@ -378,6 +378,23 @@ def direction(exp: Experiment, finals: dict[str, dict[int, float]]) -> pd.DataFr
                 }
             )
     return pd.DataFrame(rows)
+
+
+def direction_leads(exp: Experiment, finals: dict[str, dict[int, float]]) -> dict[str, Comparison]:
+    """condition → P(the final score of a seed whose robots all drove along s at the end of
+    training is higher than one whose robots all drove against it), where each group has
+    at least 2 seeds (`finals`: condition → seed → score). Grouped after the fact: a lead,
+    not a test."""
+    leads = {}
+    for name, groups in direction_groups(exp).items():
+        along, against = (
+            next((seeds for way, seeds in groups.items() if set(way) == {sign}), [])
+            for sign in ("+", "−")
+        )
+        if min(len(along), len(against)) >= 2:
+            x, y = (np.array([finals[name][s] for s in seeds]) for seeds in (along, against))
+            leads[name] = prob_improvement(x, y)
+    return leads
 
 
 def _agents(trial: TrialData) -> list[str]:

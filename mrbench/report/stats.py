@@ -121,6 +121,35 @@ def seeds_needed(
     return float(np.ceil(_z_sum(alpha, power) ** 2 * spread / difference**2))
 
 
+@dataclass(frozen=True)
+class Power:
+    """What two samples of seeds can tell apart: their difference of means, spreads and
+    sizes, the difference a two-sided test finds (`detectable_difference`) and the seeds
+    per condition the measured one needs (`seeds_needed`)."""
+
+    difference: float  # mean(x) − mean(y)
+    sd: tuple[float, float]
+    n: tuple[int, int]
+    detectable: float
+    needed: float
+
+
+def sized(x: np.ndarray, y: np.ndarray, alpha: float, power: float) -> Power | None:
+    """`Power` of x against y at `alpha` and `power`; None below 2 seeds a side (no
+    spread to size it with)."""
+    x, y = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
+    if min(len(x), len(y)) < 2:
+        return None
+    difference = float(x.mean() - y.mean())
+    return Power(
+        difference,
+        (float(x.std(ddof=1)), float(y.std(ddof=1))),
+        (len(x), len(y)),
+        detectable_difference(x, y, alpha, power),
+        seeds_needed(x, y, difference, alpha, power),
+    )
+
+
 def paired_difference(x: np.ndarray, y: np.ndarray) -> Estimate:
     """Mean of x − y over paired seeds with its 95 % bootstrap interval (the same seed of
     two conditions shares its world and its robots' first networks)."""

@@ -25,15 +25,7 @@ from mrbench.report import (
 )
 from mrbench.report.aggregate import Experiment, TrialData
 from mrbench.report.settings import settings
-from mrbench.report.stats import (
-    Paired,
-    detectable_difference,
-    iqm,
-    paired,
-    prob_improvement,
-    seeds_needed,
-    smallest_p,
-)
+from mrbench.report.stats import Paired, Power, iqm, prob_improvement, sized, smallest_p
 
 # SPEC §2: our defaults where the paper is silent, as config keys.
 ASSUMPTIONS: Final = [
@@ -126,22 +118,17 @@ REPRODUCES: Final = (
 )
 
 
-def _power(with_c: np.ndarray, without: np.ndarray) -> str:
-    """What these seeds can tell apart: the difference of mean final scores a two-sided
-    test finds at `power` with their spread, and the seeds the measured one needs."""
+def _power(found: Power | None) -> str:
+    """What these seeds can tell apart (stats.sized), in words."""
     alpha, power = settings().alpha, settings().power
-    if min(len(with_c), len(without)) < 2:
+    if found is None:
         return "power: needs at least 2 seeds per condition (a spread to size it with)"
-    difference = float(np.mean(with_c) - np.mean(without))
-    needed = seeds_needed(with_c, without, difference, alpha, power)
     return (
-        f"power: the mean final scores differ by {difference:+.1f} steps (with − without); "
-        f"with these spreads (sd {np.std(with_c, ddof=1):.1f} and "
-        f"{np.std(without, ddof=1):.1f}) and n = {len(with_c)} vs {len(without)}, a two-sided "
-        f"test at {alpha:g} finds a difference of "
-        f"{detectable_difference(with_c, without, alpha, power):.1f} steps with "
-        f"{100 * power:g} % power (normal approximation); the measured one would need "
-        f"{needed:.0f} seeds per condition"
+        f"power: the mean final scores differ by {found.difference:+.1f} steps (with − "
+        f"without); with these spreads (sd {found.sd[0]:.1f} and {found.sd[1]:.1f}) and "
+        f"n = {found.n[0]} vs {found.n[1]}, a two-sided test at {alpha:g} finds a difference "
+        f"of {found.detectable:.1f} steps with {100 * power:g} % power (normal "
+        f"approximation); the measured one would need {found.needed:.0f} seeds per condition"
     )
 
 
@@ -275,7 +262,8 @@ def _statistics_section(exp: Experiment) -> list[str]:
             f"- P(curriculum > no curriculum){which} on final scores: {comp.probability:.2f} "
             f"(Mann–Whitney p = {comp.p_value:.3f})"
         )
-        lines.append(f"- {_power(measures.final_scores(with_c), measures.final_scores(without))}")
+        finals = (measures.final_scores(c) for c in (with_c, without))
+        lines.append(f"- {_power(sized(*finals, settings().alpha, settings().power))}")
         lines.append(
             f"- the spread between a trial's last {settings().final_evals} evaluations "
             f"accounts for {_percent(noise(with_c))} (with curriculum) "
@@ -549,13 +537,7 @@ def _direction_section(exp: Experiment) -> list[str]:
         "",
         *stages.markdown(table),
     ]
-    for name, groups in stages.direction_groups(exp).items():
-        along = next((seeds for way, seeds in groups.items() if set(way) == {"+"}), [])
-        against = next((seeds for way, seeds in groups.items() if set(way) == {"−"}), [])
-        if min(len(along), len(against)) < 2:
-            continue
-        x, y = (np.array([finals[name][s] for s in seeds]) for seeds in (along, against))
-        comp = prob_improvement(x, y)
+    for name, comp in stages.direction_leads(exp, finals).items():
         lines += [
             "",
             f"{name}: P(all `+` scores higher than all `−`) = {comp.probability:.2f} "
@@ -589,26 +571,18 @@ def _retest_section(exp: Experiment) -> list[str]:
             "",
             *stages.markdown(retests.by_seed(exp, name)),
         ]
-    papers = {c: exp.paper(c) for c in settings().paper_conditions}
-    names = {c: cond.name for c, cond in papers.items() if cond is not None}
-    if len(names) < 2:
+    found = retests.compared(exp)
+    if found is None:
         return lines
     labels = _readings("counterclockwise for `−−−`, as run otherwise")
-    for reading, scores in retests.readings(exp).items():
-        without, with_c = (scores.get(names[c], {}) for c in settings().paper_conditions)
-        if min(len(with_c), len(without)) < 2:
-            continue
-        x, y = np.array(list(with_c.values())), np.array(list(without.values()))
-        comp = prob_improvement(x, y)
-        shared = sorted(set(with_c) & set(without))
-        same = paired(*(np.array([c[s] for s in shared]) for c in (with_c, without)))
+    for reading, r in found.items():
         lines += [
             "",
-            f"- The final networks tested {labels[reading]}: IQM with curriculum {iqm(x)}, "
-            f"without {iqm(y)}; P(curriculum higher) = {comp.probability:.2f} (Mann–Whitney "
-            f"p = {comp.p_value:.3f}); curriculum − none on the same seeds {same.difference}, "
-            f"higher on {same.wins} of {len(shared)} (Wilcoxon signed-rank p = "
-            f"{same.p_value:.3f}).",
+            f"- The final networks tested {labels[reading]}: IQM with curriculum {r.with_c}, "
+            f"without {r.without}; P(curriculum higher) = {r.comp.probability:.2f} "
+            f"(Mann–Whitney p = {r.comp.p_value:.3f}); curriculum − none on the same seeds "
+            f"{r.same.difference}, higher on {r.same.wins} of {r.n} (Wilcoxon signed-rank p "
+            f"= {r.same.p_value:.3f}).",
         ]
     lines += [
         "",
