@@ -127,3 +127,25 @@ def test_only_the_reports_writers_hold_its_headings() -> None:
     ]
     assert found == []
     assert re.search(r"\"#{1,4} ", (ROOT / "report" / "summary.py").read_text())  # it sees one
+
+
+def code_map() -> dict[str, str]:
+    """docs/usage.md's code map: `mrbench/<folder>/` → what its row says."""
+    text = (ROOT.parent / "docs" / "usage.md").read_text()
+    return dict(re.findall(r"^\| `mrbench/(\w+)/` \|(.*)$", text, re.MULTILINE))
+
+
+def test_the_code_map_names_every_module_of_every_folder() -> None:
+    """A newcomer finds each module from the README's code map. Fails on a module added to
+    a folder without a word in its row, or on a folder with no row."""
+    rows = code_map()
+    folders = [p.parent for p in ROOT.glob("*/__init__.py")]
+    assert {"report", "run", "config"} <= set(rows)  # the parser reads the table
+    unnamed = [
+        f"{folder.name}/{p.stem}"
+        for folder in folders
+        for p in folder.glob("*.py")
+        if p.stem != "__init__" and f"`{p.stem}`" not in rows.get(folder.name, "")
+    ]
+    assert sorted(f.name for f in folders if f.name not in rows) == []
+    assert unnamed == []

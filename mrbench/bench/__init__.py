@@ -1,4 +1,3 @@
 """`mrbench bench`: what the paper experiment costs on this machine, measured on the real
 code (`measure`), projected over its real job list (`project`), shown in a table (`table`);
-the matmul peak a floor is taken at (`peak`, light: a trial process samples it too, so this
-package imports nothing on its own)."""
+the matmul peak its floor is taken at is `machine.peak`, which every trial samples too."""
