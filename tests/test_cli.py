@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -55,21 +56,28 @@ def test_bad_input_is_one_line_exit_2_and_writes_nothing(
     assert not out.exists()
 
 
-@pytest.mark.parametrize("args", [list(a) for a in CLI_COMMANDS])
-def test_help_refusals_and_ls_load_no_heavy_library(args: list[str], tmp_path: Path) -> None:
+def test_help_refusals_and_ls_load_no_heavy_library(tmp_path: Path) -> None:
     """What answers at once must not import torch, the simulator, rerun or matplotlib
-    (their import alone takes seconds); the bench times these same commands."""
+    (their import alone takes seconds); the bench times these same commands. One
+    interpreter answers them in turn, and the first command that loads one is named."""
     code = (
-        "import sys; from typer.testing import CliRunner; from mrbench.cli import app; "
-        "r = CliRunner().invoke(app, sys.argv[1:]); "
-        "print(r.exit_code, sorted(m for m in ('torch', 'pybullet', 'rerun', 'matplotlib', "
-        "'cv2') if m in sys.modules))"
+        "import json, sys; from typer.testing import CliRunner; from mrbench.cli import app\n"
+        "for args in json.loads(sys.argv[1]):\n"
+        "    r = CliRunner().invoke(app, args)\n"
+        "    print(json.dumps([args, r.exit_code, sorted(m for m in ('torch', 'pybullet', "
+        "'rerun', 'matplotlib', 'cv2') if m in sys.modules)]))"
     )
     (tmp_path / "runs").mkdir()  # `ls` lists an empty store
+    commands = [list(a) for a in CLI_COMMANDS]
     proc = subprocess.run(
-        [sys.executable, "-c", code, *args], cwd=tmp_path, capture_output=True, text=True
+        [sys.executable, "-c", code, json.dumps(commands)],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
     )
-    code_, heavy = proc.stdout.strip().split(" ", 1)
-    assert heavy == "[]", (args, heavy)
-    assert int(code_) == (2 if tuple(args) in CLI_REFUSALS else 0), proc.stdout
+    answers = [json.loads(line) for line in proc.stdout.splitlines() if line.startswith("[[")]
+    assert [args for args, _, _ in answers] == commands, proc.stderr[-2000:]
+    for args, code_, heavy in answers:
+        assert heavy == [], (args, heavy)
+        assert code_ == (2 if tuple(args) in CLI_REFUSALS else 0), args
     assert [p.name for p in tmp_path.iterdir()] == ["runs"]  # nothing written
