@@ -186,19 +186,46 @@ def bench(
     }
     peak32, peak16 = (matmul_peak(t, device, sync) for t in (torch.float32, torch.bfloat16))
     results["matmul_peak_at_start"] = {"fp32": peak32, "bf16": peak16}
-
-    # the DQN update: each precision, and every robot's update together (per robot)
-    small = "agent.replay_capacity=1000"
-    cfg = conf(small)
-    flops = update_flops(cfg)
-    results["update_gflop"] = flops / 1e9  # what an update computes (the used image part)
-    results["update_gflop_whole_image"] = update_flops(cfg, crop=False) / 1e9  # the floor's
     jobs = paper_jobs(list(overrides))
     # in the precision the paper experiment runs in (its config pins one)
     precision = choose_precision(str(jobs[0].agent.precision), device, cpu_info())[0]
+    results.update(_updates(conf, precision, sync))
+    results.update(_acting(conf("agent.replay_capacity=1000"), full))
+
+    # the renderers: one world's step (3 images) and the evaluation's 10 worlds in one call
+    results["camera"] = {b: _camera(conf(f"camera={b}")) for b in CAMERA_BACKENDS}
+    reference = results["camera"]["pybullet"]["images_per_s"]
+    for row in results["camera"].values():
+        row["speedup_vs_pybullet"] = row["images_per_s"] / reference
+        row["speedup_vs_pybullet_10_worlds"] = row["images_per_s_10_worlds"] / reference
+
+    trial_conf = [o for o in overrides if not o.startswith("agent.precision=")]
+    trial_conf.append(f"agent.precision={jobs[0].agent.precision}")
+    trials, bests = _short_trials(trial_conf, steps, casts(jobs), precision, device, cores)
+    torch.set_num_threads(int(full.threads))
+    results.update(trials)
+    results["matmul_peak_gflops_per_core"] = best_peaks(results["matmul_peak_at_start"], bests)
+    _of_peak(results)
+    results["update_in_loop"] = update_in_loop(trial_conf)
+    results["cli_s"] = cli_seconds()
+    results["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    results.update(project(results, cores, jobs, archive))
+    return results
+
+
+def _updates(conf: Callable[..., Any], precision: str, sync: Callable[[], Any] | None) -> dict:
+    """The DQN update: what it computes, and its time in each precision, on the whole image,
+    every robot's together (per robot) and its convolutions alone in `precision` (the paper
+    experiment's), fp32, bf16 and the convolutions in alternating rounds."""
+    small = "agent.replay_capacity=1000"
+    cfg = conf(small)
+    flops = update_flops(cfg)
+    out: dict[str, Any] = {
+        "update_gflop": flops / 1e9,  # what an update computes (the used image part)
+        "update_gflop_whole_image": update_flops(cfg, crop=False) / 1e9,  # the floor's
+    }
     # fp32 on the part of the image the Q-values depend on (what a trial runs) and on the
-    # whole image (the network as the paper draws it), bf16, and the paper precision's
-    # convolutions alone, in alternating rounds
+    # whole image (the network as the paper draws it)
     cropped, whole = (_agent(conf(small, "agent.precision=fp32")) for _ in range(2))
     whole.q.crop = whole.target.crop = False
     run_convolutions, conv_gflop = convolutions(conf(small, f"agent.precision={precision}"))
@@ -214,26 +241,27 @@ def bench(
     group = LearnerGroup([_agent(cfg, k) for k in range(n)])
     updates[f"fp32_together_{n}"] = {"ms": 1e3 * _time(group.update, 5, sync=sync) / n}
     for name, row in updates.items():
-        seconds = row["ms"] / 1e3
-        gflop = results["update_gflop_whole_image"] if "whole" in name else flops / 1e9
-        row["gflops"] = gflop / seconds
+        gflop = out["update_gflop_whole_image"] if "whole" in name else flops / 1e9
+        row["gflops"] = gflop / (row["ms"] / 1e3)
         row["speedup_vs_fp32"] = updates["fp32"]["ms"] / row["ms"]
-    results["update"] = updates
-    results["update_convolutions"] = {
+    out["update"] = updates
+    out["update_convolutions"] = {
         "ms": 1e3 * times["convolutions"],
         "gflop": conv_gflop,
         "gflops": conv_gflop / times["convolutions"],
         "precision": precision,
         "of_update": times["convolutions"] / times[precision],
     }
+    return out
 
-    # acting and evaluation
+
+def _acting(cfg: Any, full: Any) -> dict[str, Any]:
+    """The greedy forward pass, one test run and the evaluation's batch, and one whole
+    evaluation with every replay memory of a full trial filled (its memory as a trial's)."""
     agent = _agent(cfg)
     runs = int(cfg.train.eval_runs)  # an evaluation's batch: one observation per test run
     batch = np.zeros((runs, *observation_space_of(cfg).shape), np.uint8)  # (R, FRAMES, H, W)
-    results["greedy_forward_ms"] = {
-        f"batch_{n}": 1e3 * _time(lambda n=n: agent.greedy(batch[:n]), 50) for n in (1, runs)
-    }
+    greedy = {f"batch_{n}": 1e3 * _time(lambda n=n: agent.greedy(batch[:n]), 50) for n in (1, runs)}
     agents = list(full.robots.agents)
     learners = {a: _agent(full, i) for i, a in enumerate(agents)}
     for learner in learners.values():  # a full trial's memory: every replay memory full
@@ -244,52 +272,44 @@ def bench(
     eval_s = time.perf_counter() - start
     eval_steps = sum(r["steps"] for r in rows)
     evaluator.close()
-    results["evaluation"] = {
-        "seconds": eval_s,
-        "test_run_steps": eval_steps,
-        "ms_per_test_step": 1e3 * eval_s / max(eval_steps, 1),
+    return {
+        "greedy_forward_ms": greedy,
+        "evaluation": {
+            "seconds": eval_s,
+            "test_run_steps": eval_steps,
+            "ms_per_test_step": 1e3 * eval_s / max(eval_steps, 1),
+        },
     }
 
-    # the renderers: one world's step (3 images) and the evaluation's 10 worlds in one call
-    results["camera"] = {b: _camera(conf(f"camera={b}")) for b in CAMERA_BACKENDS}
-    reference = results["camera"]["pybullet"]["images_per_s"]
-    for row in results["camera"].values():
-        row["speedup_vs_pybullet"] = row["images_per_s"] / reference
-        row["speedup_vs_pybullet_10_worlds"] = row["images_per_s_10_worlds"] / reference
 
-    # short real trials: env steps per second with and without the updates, alone, on
-    # every core at once (as the joblib launcher runs trials), and one trial on two threads
-    teams = casts(jobs)
-    trial_conf = [o for o in overrides if not o.startswith("agent.precision=")]
-    trial_conf.append(f"agent.precision={jobs[0].agent.precision}")
-    results["trial_steps_per_s"] = trial_rates(trial_conf, steps, 1, teams)
+def _short_trials(
+    trial_conf: list[str], steps: int, teams: list, precision: str, device: str, cores: int
+) -> tuple[dict[str, Any], tuple[dict[str, float], ...]]:
+    """Short real trials: env steps per second with and without the updates, alone, on
+    every core at once (as the joblib launcher runs trials) with the matmul peak sampled
+    beside them, and one trial on every core's thread; and each process's best peak, for
+    `best_peaks`."""
+    out: dict[str, Any] = {"trial_steps_per_s": trial_rates(trial_conf, steps, 1, teams)}
     with ProcessPoolExecutor(cores, mp_context=multiprocessing.get_context("spawn")) as pool:
         futures = [
             pool.submit(trial_rates_and_peaks, trial_conf, steps, teams, precision, device)
             for _ in range(cores)
         ]
         parallel, peaks, bests = zip(*(future.result() for future in futures), strict=True)
-    results["trial_steps_per_s_all_cores"] = {
+    out["trial_steps_per_s_all_cores"] = {
         key: float(np.mean([p[key] for p in parallel])) for key in parallel[0]
     }
-    results["matmul_peak_during_trials"] = {
+    out["matmul_peak_during_trials"] = {
         key: float(np.mean([p[key] for p in peaks])) for key in peaks[0]
     }
-    results["matmul_peak_gflops_per_core"] = best_peaks(results["matmul_peak_at_start"], bests)
-    _of_peak(results)
     everyone = f"{len(teams[-1])}_robots_updates"
     one = trial_rates(trial_conf, steps, cores, teams[-1:], [everyone])
-    torch.set_num_threads(int(full.threads))
-    results["launch"] = {
+    out["launch"] = {
         f"1_process_x_{cores}_threads_steps_per_s": one[everyone],
         f"{cores}_processes_x_1_thread_steps_per_s": sum(p[everyone] for p in parallel),
         "note": "three-robot training steps with updates per second, the whole machine",
     }
-    results["update_in_loop"] = update_in_loop(trial_conf)
-    results["cli_s"] = cli_seconds()
-    results["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    results.update(project(results, cores, jobs, archive))
-    return results
+    return out, bests
 
 
 def trial_rates(
