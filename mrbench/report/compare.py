@@ -409,37 +409,11 @@ def compare_experiments(
     pairs, rows, warnings, exacts = [], [], [], []
     for m, r in named:
         a, b = mine.conditions[m], ref.conditions[r]
-        refused, warned = _differences(a, b)
-        if refused:
-            raise CompareError(
-                f"condition {r}: MINE and REF differ in {', '.join(refused[:6])}: another "
-                "world or curriculum under the same name, not a reproduction"
-            )
-        if warned:
-            warnings.append(f"{r}: configs differ in {', '.join(warned[:10])}")
-        both = [*a.trials, *b.trials]
-        upto_steps = steps if steps is not None else min(covered(t) for t in both)
-        for side, cond in (("MINE", a), ("REF", b)):
-            note = _coverage_note(side, cond, upto_steps)
-            if note:
-                notes.append(note)
-        ca = _cut(a, upto_steps)
-        cb = ca if b is a else _cut(b, upto_steps)
-        if not ca.trials or not cb.trials:
-            raise CompareError(
-                f"condition {r}: no trial of {'MINE' if not ca.trials else 'REF'} reaches "
-                f"{upto_steps:,} environment steps (--steps)"
-            )
-        if any(covered(t) != upto_steps for t in both):
-            notes.append(f"`{r}` compared over its first {upto_steps:,} environment steps")
-        name = r if m == r else f"{r} (MINE: {m})"
-        pairs.append(Pair(name, ca, cb, upto_steps))
-        found, constant = compare_condition(name, ca, cb)
+        pair, found, warned, noted = _paired(r if m == r else f"{r} (MINE: {m})", a, b, steps)
+        pairs.append(pair)
         rows += found
-        if constant:
-            notes.append(
-                f"`{name}`: the same on every seed of both, not compared: " + ", ".join(constant)
-            )
+        warnings += warned
+        notes += noted
         by_seed = {t.seed: t for t in b.trials}
         exacts += [(t.name, exact(t, by_seed[t.seed])) for t in a.trials if t.seed in by_seed]
     running = {side: sum(map(_partial, exp.trials)) for side, exp in (("MINE", mine), ("REF", ref))}
@@ -450,6 +424,44 @@ def compare_experiments(
         if n
     ]
     return Comparison(mine, ref, pairs, rows, warnings, notes, exacts, _claims(mine, ref, running))
+
+
+def _paired(
+    name: str, a: Condition, b: Condition, steps: int | None
+) -> tuple[Pair, list[Row], list[str], list[str]]:
+    """MINE's condition `a` against REF's `b` under `name`, on `steps` environment steps
+    (by default the steps every trial of both covers): the pair, its rows, its warnings
+    and its notes. A config that makes them different experiments is refused."""
+    r = b.name
+    refused, warned = _differences(a, b)
+    if refused:
+        raise CompareError(
+            f"condition {r}: MINE and REF differ in {', '.join(refused[:6])}: another "
+            "world or curriculum under the same name, not a reproduction"
+        )
+    warnings = [f"{r}: configs differ in {', '.join(warned[:10])}"] if warned else []
+    both = [*a.trials, *b.trials]
+    upto_steps = steps if steps is not None else min(covered(t) for t in both)
+    notes = [
+        note
+        for side, cond in (("MINE", a), ("REF", b))
+        if (note := _coverage_note(side, cond, upto_steps))
+    ]
+    ca = _cut(a, upto_steps)
+    cb = ca if b is a else _cut(b, upto_steps)
+    if not ca.trials or not cb.trials:
+        raise CompareError(
+            f"condition {r}: no trial of {'MINE' if not ca.trials else 'REF'} reaches "
+            f"{upto_steps:,} environment steps (--steps)"
+        )
+    if any(covered(t) != upto_steps for t in both):
+        notes.append(f"`{r}` compared over its first {upto_steps:,} environment steps")
+    rows, constant = compare_condition(name, ca, cb)
+    if constant:
+        notes.append(
+            f"`{name}`: the same on every seed of both, not compared: " + ", ".join(constant)
+        )
+    return Pair(name, ca, cb, upto_steps), rows, warnings, notes
 
 
 def _claims(
@@ -529,11 +541,16 @@ def overlays(result: Comparison, out: Path) -> list[Path]:
     import matplotlib
 
     matplotlib.use("Agg")
+    return [*_fig9_overlay(result, out), *_fig6_overlay(result, out)]
+
+
+def _fig9_overlay(result: Comparison, out: Path) -> list[Path]:
+    """Fig. 9 on both step axes, each pair in its own colour; a curriculum's first stage
+    dashed, on the environment-step axis only (it has no three-robot steps)."""
     import matplotlib.pyplot as plt
 
-    from mrbench.report.figures import alone, eval_band, fig6_table, save
+    from mrbench.report.figures import alone, eval_band, save
 
-    written = []
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.2), sharey=True, constrained_layout=True)
     for k, pair in enumerate(result.pairs):
         colour, name = f"C{k}", pair.name
@@ -561,7 +578,15 @@ def overlays(result: Comparison, out: Path) -> list[Path]:
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     fig.suptitle("Fig. 9: MINE's mean over seeds (lines) over REF's bands")
-    written += save(fig, out, "fig9_compare", svg=False)
+    return save(fig, out, "fig9_compare", svg=False)
+
+
+def _fig6_overlay(result: Comparison, out: Path) -> list[Path]:
+    """Fig. 6: walls (left) and robot contacts (right) per three-robot training window."""
+    import matplotlib.pyplot as plt
+
+    from mrbench.report.figures import fig6_table, save
+
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.2), constrained_layout=True)
     for k, pair in enumerate(result.pairs):
         colour, name = f"C{k}", pair.name
@@ -584,5 +609,4 @@ def overlays(result: Comparison, out: Path) -> list[Path]:
             ax.grid(alpha=0.3)
             ax.legend(fontsize=8)
     fig.suptitle("Fig. 6: MINE's mean collisions per window (lines) over REF's bands")
-    written += save(fig, out, "fig6_compare", svg=False)
-    return written
+    return save(fig, out, "fig6_compare", svg=False)
