@@ -115,16 +115,11 @@ MEASURES: Final = (
 )
 
 
-def robots(exp: Experiment) -> Robots | None:
-    """The experiment's robots and the spans its curriculum gives them (None without a
-    curriculum with fixed stages)."""
-    agents = exp.trials[0].config["robots"]["agents"]
-    order = stages.by_speed(agents)
-    without = exp.paper(settings().paper_conditions[0])
-    cond = exp.paper(settings().paper_conditions[1])
-    if cond is None or without is None:
-        return None
+def _robots(without: Condition, cond: Condition) -> Robots | None:
+    """The robots and the spans the curriculum condition `cond` gives them (None without
+    fixed stages), and the environment steps both conditions evaluate all robots at."""
     config = cond.trials[0].config
+    order = stages.by_speed(config["robots"]["agents"])
     plan = list(zip(config["curriculum"]["stages"], stages.fixed_lengths(config), strict=True))
     spans = {a: sum(n for s, n in plan if n and stages.learns(s, a)) for a in order}
     if not all(spans.values()):
@@ -170,14 +165,16 @@ class Conditions:
 
 
 def usable(exps: dict[str, Experiment]) -> dict[str, Conditions]:
-    """The experiments whose reasons for (c) can be read, by name."""
+    """The experiments whose reasons for (c) can be read, by name: both of the paper's
+    conditions, and a curriculum with fixed stages."""
     found = {}
     for name, exp in exps.items():
-        spans = robots(exp)
-        without = exp.paper(settings().paper_conditions[0])
-        with_c = exp.paper(settings().paper_conditions[1])
-        if spans is not None and without is not None and with_c is not None:
-            found[name] = Conditions(exp, spans, without, with_c)
+        without, with_c = exp.without_curriculum(), exp.with_curriculum()
+        if without is None or with_c is None:
+            continue
+        robots = _robots(without, with_c)
+        if robots is not None:
+            found[name] = Conditions(exp, robots, without, with_c)
     return found
 
 
