@@ -135,6 +135,25 @@ def test_the_evaluation_noise_share_is_a_share(tmp_path: Path) -> None:
     )
 
 
+def test_the_curriculum_is_set_against_none_on_final_scores(tmp_path: Path) -> None:
+    # must catch: the two conditions swapped (P and the difference change sign) or one
+    # condition's noise share reported for the other
+    from mrbench.report import measures
+
+    for seed, last in ((0, [100, 150, 200]), (1, [200, 250, 300])):
+        make_trial(tmp_path, "curriculum=none", seed, [1] * 4, [1] * 4, [0, *last])
+    for seed, last in ((0, [100, 150, 200]), (1, [110, 160, 210])):
+        make_trial(tmp_path, "curriculum=slow_first", seed, [1] * 4, [1] * 4, [0, *last])
+    exp = load([tmp_path])["exp"]
+    a = measures.against(exp.with_curriculum(), exp.without_curriculum())
+    # finals with 150, 160 against without 150, 250: of the 4 pairs one is higher, one tied
+    assert a.comparison.probability == pytest.approx(1.5 / 4)
+    assert a.power is not None and a.power.difference == pytest.approx(155 - 200)
+    # without: 2,500 / 3 against 5,000 between its finals; with: the noise explains it all
+    assert (a.noise_with, a.noise_without) == (1.0, pytest.approx(2500 / 3 / 5000))
+    assert str(measures.final_iqm(exp.without_curriculum())).startswith("200.0 ")
+
+
 def test_figure_tables_are_the_means_over_seeds(store: Path, tmp_path: Path) -> None:
     report(load([store])["exp"], tmp_path / "out")
     fig6 = pd.read_csv(tmp_path / "out" / "fig6_collisions.csv", index_col=0)

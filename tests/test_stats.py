@@ -66,11 +66,15 @@ def test_the_paired_difference_is_the_mean_of_per_seed_differences() -> None:
 
 
 def test_the_signed_rank_test_is_exact_for_few_seeds() -> None:
-    from mrbench.report.stats import signed_rank_p, smallest_p
+    from mrbench.report.stats import paired, signed_rank_p, smallest_p
 
     up = np.array([1.0, 2.0, 3.0, 4.0, 5.0])
     # every difference positive: 2 of the 32 sign patterns are as extreme → 1/16
     assert signed_rank_p(up + 10, np.full(5, 10.0)) == pytest.approx(1 / 16) == smallest_p(5)
+    # a paired comparison of 5 seeds knows its floor: 1/16 (must catch the floor taken for
+    # the 3 wins, or a fixed number of seeds)
+    assert paired(np.array([11.0, 12, 13, 9, 8]), np.full(5, 10.0)).floor_p == 1 / 16
+    assert paired(up[:3], up[:3] - 1).floor_p == 1 / 4
     # the smallest difference negative: rank sum 1 or less on either side, 4 of 32 patterns
     assert signed_rank_p(np.array([-1.0, 2, 3, 4, 5]), np.zeros(5)) == pytest.approx(4 / 32)
     assert math.isnan(signed_rank_p(up, up))

@@ -546,6 +546,18 @@
   new: '    return within / between'
   tests:
   - tests/test_report.py::test_the_evaluation_noise_share_is_a_share
+- name: the curriculum set against none with each condition's noise share given the other
+  path: mrbench/report/measures.py
+  old: "        evaluation_noise_share(with_c),\n        evaluation_noise_share(without),"
+  new: "        evaluation_noise_share(without),\n        evaluation_noise_share(with_c),"
+  tests:
+  - tests/test_report.py::test_the_curriculum_is_set_against_none_on_final_scores
+- name: a paired comparison's smallest possible p taken for its wins, not its seeds
+  path: mrbench/report/stats.py
+  old: '        return smallest_p(self.difference.n)'
+  new: '        return smallest_p(self.wins)'
+  tests:
+  - tests/test_stats.py::test_the_signed_rank_test_is_exact_for_few_seeds
 - name: a config copied for another seed keeps the seed it was composed with
   path: mrbench/config/__init__.py
   old: '            found.seed = int(given.group(1))'

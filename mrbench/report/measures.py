@@ -10,6 +10,7 @@ per-seed numbers here, so each is computed one way, once.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Final
 
 import numpy as np
@@ -18,7 +19,16 @@ import pandas as pd
 from mrbench.report import collisions
 from mrbench.report.aggregate import Condition, Experiment, TrialData
 from mrbench.report.settings import settings
-from mrbench.report.stats import first_reaching, paired
+from mrbench.report.stats import (
+    Comparison,
+    Estimate,
+    Power,
+    first_reaching,
+    iqm,
+    paired,
+    prob_improvement,
+    sized,
+)
 
 COLUMNS: Final = ("condition", "seed", "measure", "axis", "step", "value")
 TEST_STEPS: Final = "test-run steps"  # mean over an evaluation's test runs, all robots
@@ -161,6 +171,34 @@ def evaluation_noise_share(cond: Condition) -> float:
     if between <= 0:
         return 1.0 if within > 0 else float("nan")
     return min(within / between, 1.0)
+
+
+def final_iqm(cond: Condition) -> Estimate:
+    """The IQM of the condition's final scores over seeds, with its bootstrap interval."""
+    return iqm(final_scores(cond))
+
+
+@dataclass(frozen=True)
+class Against:
+    """A curriculum condition against no curriculum on final scores: P(curriculum > none),
+    what these seeds can tell apart, and the share of each condition's variance between
+    seeds that its evaluation noise explains."""
+
+    comparison: Comparison
+    power: Power | None  # None below 2 seeds a side
+    noise_with: float
+    noise_without: float
+
+
+def against(with_c: Condition, without: Condition) -> Against:
+    """`with_c` against `without` on final scores (Against)."""
+    x, y = final_scores(with_c), final_scores(without)
+    return Against(
+        prob_improvement(x, y),
+        sized(x, y, settings().alpha, settings().power),
+        evaluation_noise_share(with_c),
+        evaluation_noise_share(without),
+    )
 
 
 def finals_by_seed(exp: Experiment) -> dict[str, dict[int, float]]:

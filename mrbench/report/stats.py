@@ -183,6 +183,12 @@ class Paired:
     wins: int
     p_value: float
 
+    @property
+    def floor_p(self) -> float:
+        """The smallest p as many pairs can give (`smallest_p`): a p at it is as low as
+        these seeds allow, however large the effect."""
+        return smallest_p(self.difference.n)
+
 
 def paired(x: np.ndarray, y: np.ndarray) -> Paired:
     """`paired_difference`, the seeds where x > y, and `signed_rank_p` of x against y."""

@@ -25,7 +25,7 @@ from mrbench.report import (
 )
 from mrbench.report.aggregate import Experiment, TrialData
 from mrbench.report.settings import settings
-from mrbench.report.stats import Paired, Power, iqm, prob_improvement, sized, smallest_p
+from mrbench.report.stats import Paired, Power
 
 # SPEC §2: our defaults where the paper is silent, as config keys.
 ASSUMPTIONS: Final = [
@@ -249,25 +249,24 @@ def _statistics_section(exp: Experiment) -> list[str]:
     for cond in exp.conditions.values():
         reach = measures.steps_to_target(cond)
         lines.append(
-            f"- {figures.label(cond)}: IQM of final scores {iqm(measures.final_scores(cond))}; "
+            f"- {figures.label(cond)}: IQM of final scores {measures.final_iqm(cond)}; "
             f"mean curve reaches {settings().target_steps:g} steps at "
             f"{_fmt_steps(reach['multi_step'])} "
             f"three-robot steps, {_fmt_steps(reach['env_step'])} environment steps"
         )
-    without, noise = exp.without_curriculum(), measures.evaluation_noise_share
+    without = exp.without_curriculum()
     for with_c in exp.curricula() if without else []:
-        comp = prob_improvement(measures.final_scores(with_c), measures.final_scores(without))
+        a = measures.against(with_c, without)
         which = "" if with_c is exp.with_curriculum() else f" (`{with_c.name}`)"
         lines.append(
-            f"- P(curriculum > no curriculum){which} on final scores: {comp.probability:.2f} "
-            f"(Mann–Whitney p = {comp.p_value:.3f})"
+            f"- P(curriculum > no curriculum){which} on final scores: "
+            f"{a.comparison.probability:.2f} (Mann–Whitney p = {a.comparison.p_value:.3f})"
         )
-        finals = (measures.final_scores(c) for c in (with_c, without))
-        lines.append(f"- {_power(sized(*finals, settings().alpha, settings().power))}")
+        lines.append(f"- {_power(a.power)}")
         lines.append(
             f"- the spread between a trial's last {settings().final_evals} evaluations "
-            f"accounts for {_percent(noise(with_c))} (with curriculum) "
-            f"and {_percent(noise(without))} (without) of the variance of "
+            f"accounts for {_percent(a.noise_with)} (with curriculum) "
+            f"and {_percent(a.noise_without)} (without) of the variance of "
             "final scores between seeds: the rest is between the seeds' policies"
         )
     return lines
@@ -312,7 +311,7 @@ def _paired_scores(comp: Paired, n: int) -> str:
     print it."""
     return (
         f"final score {comp.difference} steps, higher on {comp.wins} of {n} (Wilcoxon p = "
-        f"{comp.p_value:.3f}; the smallest {n} seeds can give: {smallest_p(n):.3f})"
+        f"{comp.p_value:.3f}; the smallest {n} seeds can give: {comp.floor_p:.3f})"
     )
 
 
@@ -453,7 +452,7 @@ def _variant_lines(table: pd.DataFrame) -> list[str]:
     return [
         f"- `{variant}` − `{curriculum}`, same seeds: {comp.difference} steps; "
         f"higher on {comp.wins} of {n} seeds; Wilcoxon signed-rank p = "
-        f"{comp.p_value:.3f} (the smallest {n} seeds can give: {smallest_p(n):.3f})"
+        f"{comp.p_value:.3f} (the smallest {n} seeds can give: {comp.floor_p:.3f})"
         for variant, curriculum, n, comp in variants.pairs(table)
     ]
 

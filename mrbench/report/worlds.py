@@ -18,7 +18,7 @@ import pandas as pd
 from mrbench.report import figures, measures
 from mrbench.report.aggregate import Experiment
 from mrbench.report.settings import settings
-from mrbench.report.stats import Paired, iqm, paired
+from mrbench.report.stats import Paired, paired
 from mrbench.report.verdicts import Verdict, verdicts
 
 # The config keys whose values tell the worlds apart (conf/world/*.yaml).
@@ -46,7 +46,7 @@ def world(name: str, exp: Experiment, by_seed: dict[str, dict[int, float]]) -> W
     paper_conditions = [c for c in exp.conditions.values() if exp.is_paper(c)]
     return World(
         name=name,
-        finals={figures.label(c): str(iqm(measures.final_scores(c))) for c in paper_conditions},
+        finals={figures.label(c): str(measures.final_iqm(c)) for c in paper_conditions},
         by_seed={figures.label(c): by_seed[c.name] for c in paper_conditions},
         verdicts=verdicts(exp, figures.overtake_table(exp)),
     )
