@@ -1,7 +1,8 @@
 """`mrbench report`: the paper's figures and a summary with statistics, rebuilt from runs/ alone.
 
 What computes (no sentences, only tables, objects and figures): `aggregate` reads a store;
-`measures` is the one table of measures every figure, section and verdict reads; `stats`,
+`measures` is the one table of measures every figure and verdict reads (the stage tables
+and the frozen plan read the trials' tables: its docstring says why); `stats`,
 `collisions`, `recount`, `retests`, `stages`, `screen`, `worlds`, `reasons` and `variants`
 compute from it and from the trials' tables; `verdicts` turns measures into verdict objects;
 `figures` and `worlds.figure` draw; `settings` holds conf/report/paper.yaml; `build` writes

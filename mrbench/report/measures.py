@@ -4,8 +4,11 @@ Each condition's rows are computed once from its trials' tables: condition, seed
 axis, step, value. Evaluation curves have a row per evaluation on each of the three axes
 (the evaluation's number, its environment step, its three-robot step), training counts a
 row per three-robot window, and a trial's own measures (final score, learning area) a row
-at its last environment step. Every figure, section and verdict of the report reads its
-per-seed numbers here, so each is computed one way, once.
+at its last environment step. Every figure and verdict of summary.md, and every section's
+final scores, read their per-seed numbers here, so each is computed one way, once. Two
+readers keep to the trials' own tables: the stage tables (`stages`), whose grain is a
+stage and a robot, which this table does not keep; and the confirmatory plan's tests
+(`confirm`), frozen with the plan before this table was written.
 """
 
 from __future__ import annotations
