@@ -34,6 +34,9 @@ from mrbench.sim.scene import images_of
 from mrbench.trial.evaluate import Evaluator
 from mrbench.trial.loop import together
 
+# a small replay memory for the timings that do not need a full one (it fills in a moment)
+SMALL = "agent.replay_capacity=1000"
+
 
 def _round(fn: Callable[[], Any], repeat: int, sync: Callable[[], Any] | None) -> float:
     """Seconds per call over `repeat` calls (`sync`: wait for a GPU's queue first and last)."""
@@ -190,7 +193,7 @@ def bench(
     # in the precision the paper experiment runs in (its config pins one)
     precision = choose_precision(str(jobs[0].agent.precision), device, cpu_info())[0]
     results.update(_updates(conf, precision, sync))
-    results.update(_acting(conf("agent.replay_capacity=1000"), full))
+    results.update(_acting(conf(SMALL), full))
 
     # the renderers: one world's step (3 images) and the evaluation's 10 worlds in one call
     results["camera"] = {b: _camera(conf(f"camera={b}")) for b in CAMERA_BACKENDS}
@@ -217,8 +220,7 @@ def _updates(conf: Callable[..., Any], precision: str, sync: Callable[[], Any] |
     """The DQN update: what it computes, and its time in each precision, on the whole image,
     every robot's together (per robot) and its convolutions alone in `precision` (the paper
     experiment's), fp32, bf16 and the convolutions in alternating rounds."""
-    small = "agent.replay_capacity=1000"
-    cfg = conf(small)
+    cfg = conf(SMALL)
     flops = update_flops(cfg)
     out: dict[str, Any] = {
         "update_gflop": flops / 1e9,  # what an update computes (the used image part)
@@ -226,13 +228,13 @@ def _updates(conf: Callable[..., Any], precision: str, sync: Callable[[], Any] |
     }
     # fp32 on the part of the image the Q-values depend on (what a trial runs) and on the
     # whole image (the network as the paper draws it)
-    cropped, whole = (_agent(conf(small, "agent.precision=fp32")) for _ in range(2))
+    cropped, whole = (_agent(conf(SMALL, "agent.precision=fp32")) for _ in range(2))
     whole.q.crop = whole.target.crop = False
-    run_convolutions, conv_gflop = convolutions(conf(small, f"agent.precision={precision}"))
+    run_convolutions, conv_gflop = convolutions(conf(SMALL, f"agent.precision={precision}"))
     side = {
         "fp32": cropped.update,
         "fp32_whole_image": whole.update,
-        "bf16": _agent(conf(small, "agent.precision=bf16")).update,
+        "bf16": _agent(conf(SMALL, "agent.precision=bf16")).update,
         "convolutions": run_convolutions,
     }
     times = _time_side_by_side(side, 20, sync=sync)

@@ -116,8 +116,7 @@ class Reading:
     with_c: Estimate
     without: Estimate
     comp: Comparison
-    same: Paired
-    n: int  # the seeds both ran
+    same: Paired  # on the seeds both ran
 
 
 def compared(exp: Experiment) -> dict[str, Reading] | None:
@@ -134,5 +133,5 @@ def compared(exp: Experiment) -> dict[str, Reading] | None:
         x, y = np.array(list(with_c.values())), np.array(list(without.values()))
         shared = sorted(set(with_c) & set(without))
         same = paired(*(np.array([c[s] for s in shared]) for c in (with_c, without)))
-        found[reading] = Reading(iqm(x), iqm(y), prob_improvement(x, y), same, len(shared))
+        found[reading] = Reading(iqm(x), iqm(y), prob_improvement(x, y), same)
     return found

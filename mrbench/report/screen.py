@@ -75,13 +75,9 @@ def table(
             readings.append(Reading(reading, walls, seeds, None, None))
             continue
         comp = paired(np.array([mine[s] for s in seeds]), np.array([theirs[s] for s in seeds]))
-        ccw = paired(
-            np.array(
-                [collisions.counterclockwise_share(t) for t in cond.trials if t.seed in seeds]
-            ),
-            np.array(
-                [collisions.counterclockwise_share(t) for t in base.trials if t.seed in seeds]
-            ),
+        ours, first = (
+            {t.seed: collisions.counterclockwise_share(t) for t in c.trials} for c in (cond, base)
         )
+        ccw = paired(np.array([ours[s] for s in seeds]), np.array([first[s] for s in seeds]))
         readings.append(Reading(reading, walls, seeds, comp, ccw))
     return pd.DataFrame(rows), readings

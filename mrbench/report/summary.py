@@ -155,11 +155,12 @@ def write(
     lines += [f"- `{k}`: {v}" for k, v in vars(settings()).items()]
     lines += _statistics_section(exp)
     lines += _verdicts_section(exp, overtakes)
-    lines += _stage_section(exp)
+    finals = measures.finals_by_seed(exp)
+    lines += _stage_section(exp, finals)
     if any("world=" in c.name for c in exp.conditions.values()):
         base = first_world if first_world is not exp else None
         base_finals = measures.finals_by_seed(base) if base is not None else {}
-        lines += _screen_section(exp, base, measures.finals_by_seed(exp), base_finals)
+        lines += _screen_section(exp, base, finals, base_finals)
     lines += _worlds_section(exp, others or {})
     if chosen:
         lines += ["", "## Drawn test runs (trajectory.png)", ""]
@@ -306,9 +307,9 @@ def waiting(exp: Experiment, out: Path, done: int, total: int) -> Path:
     return path
 
 
-def _paired_scores(comp: Paired, n: int) -> str:
-    """A paired comparison of final scores over `n` seeds, as the screen and the worlds
-    print it."""
+def _paired_scores(comp: Paired) -> str:
+    """A paired comparison of final scores, as the screen and the worlds print it."""
+    n = comp.difference.n
     return (
         f"final score {comp.difference} steps, higher on {comp.wins} of {n} (Wilcoxon p = "
         f"{comp.p_value:.3f}; the smallest {n} seeds can give: {comp.floor_p:.3f})"
@@ -349,7 +350,7 @@ def _screen_section(
         if r.final is not None and r.counterclockwise is not None:
             lines.append(
                 f"- `{r.name}` − first world, seeds {', '.join(map(str, r.seeds))}: "
-                f"{_paired_scores(r.final, len(r.seeds))}; counterclockwise windows "
+                f"{_paired_scores(r.final)}; counterclockwise windows "
                 f"{100 * r.counterclockwise.difference.value:+.1f} percentage points"
             )
     return lines
@@ -394,7 +395,7 @@ def _worlds_table(
     for a in worlds.across(rows):
         lines.append(
             f"- `{a.world}` − `{a.first}`, {a.label}, seeds {', '.join(map(str, a.seeds))}: "
-            f"{_paired_scores(a.comp, len(a.seeds))}"
+            f"{_paired_scores(a.comp)}"
         )
     lines += ["", "The verdicts:", ""]
     for w in rows:
@@ -479,8 +480,9 @@ def _ended_by_note(exp: Experiment) -> list[str]:
     ]
 
 
-def _stage_section(exp: Experiment) -> list[str]:
-    """The curriculum examined stage by stage (mrbench/report/stages.py)."""
+def _stage_section(exp: Experiment, finals: dict[str, dict[int, float]]) -> list[str]:
+    """The curriculum examined stage by stage (mrbench/report/stages.py); `finals`:
+    condition → seed → final score."""
     agents = exp.trials[0].config["robots"]["agents"]
     slow = stages.by_speed(agents)[0]
     return [
@@ -510,16 +512,15 @@ def _stage_section(exp: Experiment) -> list[str]:
         "### What each step axis of Fig. 9 credits: mean test-run steps (three robots) by bin",
         "",
         *stages.markdown(stages.by_axis(exp, stages.axis_edges(exp))),
-        *_hand_over_section(exp, slow),
-        *_direction_section(exp),
+        *_hand_over_section(exp, slow, finals),
+        *_direction_section(exp, finals),
         *_retest_section(exp),
-        *_variants_section(exp),
+        *_variants_section(exp, finals),
     ]
 
 
-def _direction_section(exp: Experiment) -> list[str]:
+def _direction_section(exp: Experiment, finals: dict[str, dict[int, float]]) -> list[str]:
     """The trials grouped by the way round the ring their robots ended up driving."""
-    finals = measures.finals_by_seed(exp)
     table = stages.direction(exp, finals)
     if table.empty:
         return []
@@ -580,8 +581,8 @@ def _retest_section(exp: Experiment) -> list[str]:
             f"- The final networks tested {labels[reading]}: IQM with curriculum {r.with_c}, "
             f"without {r.without}; P(curriculum higher) = {r.comp.probability:.2f} "
             f"(Mann–Whitney p = {r.comp.p_value:.3f}); curriculum − none on the same seeds "
-            f"{r.same.difference}, higher on {r.same.wins} of {r.n} (Wilcoxon signed-rank p "
-            f"= {r.same.p_value:.3f}).",
+            f"{r.same.difference}, higher on {r.same.wins} of {r.same.difference.n} (Wilcoxon "
+            f"signed-rank p = {r.same.p_value:.3f}).",
         ]
     lines += [
         "",
@@ -601,9 +602,9 @@ def _readings(turned: str) -> dict[str, str]:
     }
 
 
-def _variants_section(exp: Experiment) -> list[str]:
+def _variants_section(exp: Experiment, finals: dict[str, dict[int, float]]) -> list[str]:
     """The variants' final scores beside the paper's conditions on the same seeds."""
-    table = variants.side_by_side(exp, measures.finals_by_seed(exp))
+    table = variants.side_by_side(exp, finals)
     if table.empty:
         return []
     lines = [
@@ -629,9 +630,11 @@ def _variants_section(exp: Experiment) -> list[str]:
     return lines
 
 
-def _hand_over_section(exp: Experiment, slow: str) -> list[str]:
+def _hand_over_section(
+    exp: Experiment, slow: str, finals: dict[str, dict[int, float]]
+) -> list[str]:
     """Per seed: the network the slow robot is frozen with, and how the trial ends."""
-    table = stages.hand_over(exp, slow, measures.finals_by_seed(exp))
+    table = stages.hand_over(exp, slow, finals)
     if table.empty:
         return []
     lines = [
